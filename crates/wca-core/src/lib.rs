@@ -1,0 +1,34 @@
+//! Control allocation for planar hexacopters.
+//!
+//! Two allocators behind one [`Allocator`] interface:
+//!
+//! - [`Cca`], the classical allocator: the Moore–Penrose pseudo-inverse of the allocation
+//!   matrix (eq. 9 of Ducard & Hua, *WCA: A New Efficient Nonlinear Adaptive Control
+//!   Allocation for Planar Hexacopters*, IEEE Access 2023), then clipping;
+//! - [`Wca`], the paper's weighted pseudo-inverse whose three weights follow closed-form
+//!   laws, so every producible roll/pitch torque is reached, thrust comes first, and no
+//!   rotor limit is ever exceeded, with no online optimisation.
+//!
+//! Signs and orderings follow the project's `conventions.md`: `v = [T, L, M, N]`,
+//! `Ω = [ω1², …, ω6²]`, `v = A Ω`.
+//!
+//! The crate is `no_std` without the default `std` feature (maths from `libm`), and the
+//! allocation path allocates nothing.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod allocator;
+mod attainable;
+mod error;
+mod math;
+mod mixer;
+mod vehicle;
+mod weights;
+
+pub use allocator::{Allocation, Allocator, BatchOutput, Cca, Wca, WcaMode, WcaPlan};
+pub use attainable::{reachable, Reachable, ThrustEnvelope};
+pub use error::AllocError;
+pub use mixer::WeightedInverse;
+pub use vehicle::Hexacopter;
+pub use weights::{edge_weights, hexagon_norm, interpolated_weights};

@@ -1,0 +1,145 @@
+use crate::error::AllocError;
+use crate::math::SQRT_3;
+
+/// A planar hexacopter as in Fig. 1 of the WCA paper: six rotors on a circle of radius
+/// `arm`, rotor 1 on the nose (+x) arm, spin directions alternating.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hexacopter {
+    mu: f64,
+    kappa: f64,
+    arm: f64,
+    omega_min: f64,
+    omega_max: f64,
+}
+
+fn positive_finite(name: &'static str, value: f64) -> Result<f64, AllocError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(AllocError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite and > 0",
+        })
+    }
+}
+
+impl Hexacopter {
+    /// Validates and builds a vehicle: every parameter finite and positive,
+    /// `omega_min < omega_max`.
+    ///
+    /// `mu`: thrust coefficient N/(rad/s)²; `kappa`: reactive-torque coefficient
+    /// N·m/(rad/s)²; `arm`: m; `omega_min`, `omega_max`: rotor speed limits in rad/s.
+    pub fn new(
+        mu: f64,
+        kappa: f64,
+        arm: f64,
+        omega_min: f64,
+        omega_max: f64,
+    ) -> Result<Self, AllocError> {
+        let hexa = Self {
+            mu: positive_finite("mu", mu)?,
+            kappa: positive_finite("kappa", kappa)?,
+            arm: positive_finite("arm", arm)?,
+            omega_min: positive_finite("omega_min", omega_min)?,
+            omega_max: positive_finite("omega_max", omega_max)?,
+        };
+        if omega_min >= omega_max {
+            return Err(AllocError::InvalidParameter {
+                name: "omega_max",
+                value: omega_max,
+                requirement: "greater than omega_min",
+            });
+        }
+        Ok(hexa)
+    }
+
+    /// The vehicle of Table 1 of the WCA paper.
+    pub const fn ducard_hua_2023() -> Self {
+        Self {
+            mu: 1.55899e-5,
+            kappa: 2.62212e-7,
+            arm: 0.277,
+            omega_min: 209.4395,
+            omega_max: 837.758,
+        }
+    }
+
+    /// Thrust coefficient `μ` in N/(rad/s)².
+    pub const fn mu(&self) -> f64 {
+        self.mu
+    }
+    /// Reactive-torque coefficient `κ` in N·m/(rad/s)².
+    pub const fn kappa(&self) -> f64 {
+        self.kappa
+    }
+    /// Arm length `l` in m.
+    pub const fn arm(&self) -> f64 {
+        self.arm
+    }
+    /// Minimum rotor speed in rad/s.
+    pub const fn omega_min(&self) -> f64 {
+        self.omega_min
+    }
+    /// Maximum rotor speed in rad/s.
+    pub const fn omega_max(&self) -> f64 {
+        self.omega_max
+    }
+    /// Bounds `[ω_min², ω_max²]` on each entry of `Ω`, eq. (7).
+    pub fn omega_sq_bounds(&self) -> (f64, f64) {
+        (
+            self.omega_min * self.omega_min,
+            self.omega_max * self.omega_max,
+        )
+    }
+    /// `T_min = 6 μ ω_min²`.
+    pub fn thrust_min(&self) -> f64 {
+        6.0 * self.mu * self.omega_min * self.omega_min
+    }
+    /// `T_max = 6 μ ω_max²`.
+    pub fn thrust_max(&self) -> f64 {
+        6.0 * self.mu * self.omega_max * self.omega_max
+    }
+    /// The largest producible yaw torque, eq. (8): `κ/(2μ) (T_max − T_min)`.
+    pub fn yaw_torque_max(&self) -> f64 {
+        self.kappa / (2.0 * self.mu) * (self.thrust_max() - self.thrust_min())
+    }
+
+    /// The allocation matrix `A` (4 × 6) of the conventions: `v = A Ω`, eq. (6).
+    pub fn allocation_matrix(&self) -> [[f64; 6]; 4] {
+        let (mu, k, l) = (self.mu, self.kappa, self.arm);
+        let s = mu * l * SQRT_3 / 2.0;
+        [
+            [mu; 6],
+            [0.0, -s, -s, 0.0, s, s],
+            [
+                mu * l,
+                mu * l / 2.0,
+                -mu * l / 2.0,
+                -mu * l,
+                -mu * l / 2.0,
+                mu * l / 2.0,
+            ],
+            [-k, k, -k, k, -k, k],
+        ]
+    }
+
+    /// The wrench `A Ω` produced by squared rotor speeds `Ω`.
+    pub fn wrench(&self, omega_sq: &[f64; 6]) -> [f64; 4] {
+        apply(&self.allocation_matrix(), omega_sq)
+    }
+}
+
+/// `A x` for the 4 × 6 allocation matrix.
+#[inline(always)]
+pub(crate) fn apply(a: &[[f64; 6]; 4], x: &[f64; 6]) -> [f64; 4] {
+    core::array::from_fn(|r| {
+        let row = &a[r];
+        row[0] * x[0]
+            + row[1] * x[1]
+            + row[2] * x[2]
+            + row[3] * x[3]
+            + row[4] * x[4]
+            + row[5] * x[5]
+    })
+}

@@ -1,0 +1,43 @@
+"""Control allocation for multirotor aircraft, with a Rust core.
+
+Planar hexacopters (Ducard & Hua, IEEE Access 2023):
+
+>>> import alloc
+>>> hexa = alloc.Hexacopter.ducard_hua_2023()
+>>> wca = alloc.WCA(hexa, yaw_reserve=0.05)
+>>> r = wca.allocate([30.0, 1.0, 0.5, 0.0])   # [T, L, M, N]
+>>> r.omega.shape
+(6,)
+
+Signs, orderings and units follow the project's conventions (SI throughout).
+"""
+
+from alloc._alloc import (
+    CCA,
+    WCA,
+    AllocError,
+    Allocation,
+    BatchAllocation,
+    Hexacopter,
+    InvalidInputError,
+    InvalidParameterError,
+    NonFiniteInputError,
+    Reachable,
+    __version__,
+    reachable,
+)
+
+__all__ = [
+    "CCA",
+    "WCA",
+    "AllocError",
+    "Allocation",
+    "BatchAllocation",
+    "Hexacopter",
+    "InvalidInputError",
+    "InvalidParameterError",
+    "NonFiniteInputError",
+    "Reachable",
+    "__version__",
+    "reachable",
+]
