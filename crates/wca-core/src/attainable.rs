@@ -27,7 +27,7 @@ impl ThrustEnvelope {
         }
         let margin = hexa.mu() / hexa.kappa() * yaw_reserve;
         let (thrust_min, thrust_max) = (hexa.thrust_min() + margin, hexa.thrust_max() - margin);
-        if thrust_min >= thrust_max {
+        if yaw_reserve >= hexa.yaw_torque_max() || thrust_min >= thrust_max {
             return Err(AllocError::YawReserveTooLarge {
                 yaw_reserve,
                 limit: hexa.yaw_torque_max(),

@@ -69,7 +69,7 @@ pub fn interpolated_weights(
     let span = (wca_radius - cca_radius).max(f64::MIN_POSITIVE);
     let delta = ((norm - cca_radius) / span).max(0.0).min(1.0);
     let third = 1.0 / 3.0;
-    let a = third + (edge[0] - third) * delta;
-    let b = third + (edge[1] - third) * delta;
-    [a, b, 1.0 - a - b]
+    // `c` interpolated like `a` and `b` (equal to `1 − a − b` of eq. 48 up to rounding) so
+    // that the weights are exactly `1/3` inside the CCA hexagon.
+    edge.map(|w| third + (w - third) * delta)
 }
