@@ -14,7 +14,9 @@ def compare(fast, slow, hexa):
     scale_omega = hexa.omega_max
     np.testing.assert_allclose(fast.omega, slow["omega"], rtol=0, atol=1e-12 * scale_omega * 10)
     np.testing.assert_allclose(fast.weights, slow["weights"], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(fast.achieved, slow["achieved"], rtol=1e-12, atol=1e-12 * hexa.thrust_max)
+    np.testing.assert_allclose(
+        fast.achieved, slow["achieved"], rtol=1e-12, atol=1e-12 * hexa.thrust_max
+    )
     assert np.array_equal(fast.saturated, slow["saturated"])
 
 

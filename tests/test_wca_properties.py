@@ -56,7 +56,9 @@ def test_outside_thrust_is_clamped_and_direction_kept(v, yaw_reserve, mode):
 
 
 @settings(max_examples=3000, deadline=None)
-@given(st.floats(0, 1), st.floats(0, 2 * math.pi), st.floats(0, 1), st.floats(-1, 1), reserves, modes)
+@given(
+    st.floats(0, 1), st.floats(0, 2 * math.pi), st.floats(0, 1), st.floats(-1, 1), reserves, modes
+)
 def test_exact_inside_the_wca_set(thrust_frac, angle, radius, yaw_frac, yaw_reserve, mode):
     wca = alloc.WCA(HEXA, yaw_reserve=yaw_reserve, mode=mode)
     t = min(wca.thrust_min + thrust_frac * (wca.thrust_max - wca.thrust_min), wca.thrust_max)

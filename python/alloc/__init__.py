@@ -15,8 +15,8 @@ Signs, orderings and units follow the project's conventions (SI throughout).
 from alloc._alloc import (
     CCA,
     WCA,
-    AllocError,
     Allocation,
+    AllocError,
     BatchAllocation,
     Hexacopter,
     InvalidInputError,

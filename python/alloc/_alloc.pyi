@@ -6,6 +6,20 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "CCA",
+    "WCA",
+    "AllocError",
+    "Allocation",
+    "BatchAllocation",
+    "Hexacopter",
+    "InvalidInputError",
+    "InvalidParameterError",
+    "NonFiniteInputError",
+    "Reachable",
+    "__version__",
+    "reachable",
+]
 
 _Float = np.float64
 _ArrayLike = npt.ArrayLike
@@ -54,7 +68,7 @@ class Hexacopter:
     @property
     def allocation_matrix(self) -> npt.NDArray[_Float]:
         """`A`, shape (4, 6): `[T, L, M, N] = A Ω`."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
 
 @final
 class Allocation:

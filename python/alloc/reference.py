@@ -171,7 +171,7 @@ def wca(
     yaw_reserve: float = 0.0,
     mode: Literal["interpolated", "edge"] = "interpolated",
 ) -> Result:
-    """WCA, Sections V–VI, with Approach 1 (`edge`) or Approach 2 (`interpolated`)."""
+    """WCA, Sections V-VI, with Approach 1 (`edge`) or Approach 2 (`interpolated`)."""
     T, L, M, N = (float(x) for x in np.asarray(v, dtype=float))
 
     # Section VI: yaw reserve and thrust first.

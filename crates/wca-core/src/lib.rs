@@ -17,6 +17,8 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `max(lo).min(hi)` on purpose: unlike `clamp` it maps NaN into range, never out of it.
+#![allow(clippy::manual_clamp)]
 
 mod allocator;
 mod attainable;
