@@ -1,0 +1,30 @@
+//! Control allocation for fully actuated multicopters with `n` one-axis vectoring rotors,
+//! after Nery, Bezerra & Santos, *Control allocation of an arbitrary fully actuated
+//! multicopter aerial vehicle equipped with one-DOF vectoring rotors*.
+//!
+//! The per-rotor planar thrust vector `(f_y, f_z)` (rotor axes) is the design variable, so
+//! the allocation equation `u = Γ x` is linear; the non-convex speed/tilt limits are
+//! replaced by a convex set `C_i` (exact second-order cone or inscribed polygon), and a
+//! convex program is solved with Clarabel, built once and updated in place per command.
+//!
+//! Wrenches are `u = [f_x, f_y, f_z, τ_x, τ_y, τ_z]` in body axes (`z` up), as in the
+//! project's conventions.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+// `max(lo).min(hi)` on purpose: unlike `clamp` it maps NaN into range, never out of it.
+#![allow(clippy::manual_clamp)]
+
+mod allocator;
+mod error;
+mod problem;
+mod sets;
+mod settings;
+mod vehicle;
+
+pub use allocator::{
+    TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed, TiltStatus,
+};
+pub use error::TiltError;
+pub use sets::{ThrustSet, BOUND_TOLERANCE};
+pub use settings::TiltSettings;
+pub use vehicle::{Rotor, TiltRotorVehicle};

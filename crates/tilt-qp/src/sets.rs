@@ -1,0 +1,78 @@
+//! The per-rotor thrust sets: the true non-convex bounds and the convex `C_i` of Problem 2.
+
+use crate::vehicle::Rotor;
+
+/// How the magnitude bound `|(f_y, f_z)| ≤ k_f ω_max²` enters the convex set `C_i`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ThrustSet {
+    /// Exactly, as a second-order cone.
+    #[default]
+    Soc,
+    /// By the inscribed polygon whose `facets + 1` vertices lie on the circle at angles
+    /// evenly spaced over `[−ε_max, ε_max]`: conservative, a linear program's constraints.
+    Polytope {
+        /// Number of chords, `≥ 1`.
+        facets: usize,
+    },
+}
+
+impl ThrustSet {
+    /// `"soc"` or `"polytope"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Soc => "soc",
+            Self::Polytope { .. } => "polytope",
+        }
+    }
+}
+
+/// A linear constraint `a · (f_y, f_z) ≤ b`.
+pub(crate) type HalfPlane = ([f64; 2], f64);
+
+/// The linear part of `C_i`, eqs. (16)–(21): the wedge `|f_y| ≤ tan(ε_max) f_z` and
+/// `f_z ≥ k_f ω_min²`, plus the chords of the polytope if asked for.
+pub(crate) fn half_planes(rotor: &Rotor, set: ThrustSet) -> Vec<HalfPlane> {
+    let t = rotor.tilt_max.tan();
+    let mut rows = vec![
+        ([1.0, -t], 0.0),
+        ([-1.0, -t], 0.0),
+        ([0.0, -1.0], -rotor.thrust_min()),
+    ];
+    if let ThrustSet::Polytope { facets } = set {
+        // Chord k joins the vertices at tilts θ_k, θ_{k+1}; its outward normal points at the
+        // mid tilt φ, where a thrust of magnitude f is f (−sin φ, cos φ).
+        let half = rotor.tilt_max / facets as f64;
+        let reach = rotor.thrust_max() * half.cos();
+        rows.extend((0..facets).map(|k| {
+            let phi = -rotor.tilt_max + (2 * k + 1) as f64 * half;
+            ([-phi.sin(), phi.cos()], reach)
+        }));
+    }
+    rows
+}
+
+/// Speed and tilt commands for a planar thrust, eqs. (22)–(23), before any limit.
+pub(crate) fn speed_and_tilt(rotor: &Rotor, thrust: [f64; 2]) -> (f64, f64) {
+    let [fy, fz] = thrust;
+    ((fy.hypot(fz) / rotor.kf).sqrt(), (-fy).atan2(fz))
+}
+
+/// Clips speed and tilt to the rotor's true limits (`max`/`min`: NaN lands in range) and
+/// returns them with the thrust they produce.
+pub(crate) fn clip(rotor: &Rotor, omega: f64, tilt: f64) -> (f64, f64, [f64; 2]) {
+    let omega = omega.max(rotor.omega_min).min(rotor.omega_max);
+    let tilt = tilt.max(-rotor.tilt_max).min(rotor.tilt_max);
+    let f = rotor.kf * omega * omega;
+    (omega, tilt, [-f * tilt.sin(), f * tilt.cos()])
+}
+
+/// Relative tolerance within which a command counts as respecting a bound.
+pub const BOUND_TOLERANCE: f64 = 1e-7;
+
+/// How many of the rotor's bounds (speed, tilt) the command violates.
+pub(crate) fn violations(rotor: &Rotor, omega: f64, tilt: f64) -> u32 {
+    let tol = BOUND_TOLERANCE;
+    let speed_ok = omega >= rotor.omega_min * (1.0 - tol) && omega <= rotor.omega_max * (1.0 + tol);
+    let tilt_ok = tilt.abs() <= rotor.tilt_max * (1.0 + tol) + tol;
+    u32::from(!speed_ok) + u32::from(!tilt_ok)
+}

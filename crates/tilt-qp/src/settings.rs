@@ -1,0 +1,123 @@
+//! Allocator settings, kept apart from the data and the solver (builder style).
+
+use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
+
+use crate::error::TiltError;
+use crate::sets::ThrustSet;
+
+/// Everything an allocator can be told; `TiltSettings::default()` is the paper's set-up with
+/// the exact cone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TiltSettings {
+    /// The convex thrust set.
+    pub thrust_set: ThrustSet,
+    /// Per-rotor weights `w_i` of the cost `Σ w_i |f_i|²` (empty: all 1).
+    pub rotor_weights: Vec<f64>,
+    /// `λ` of the term `λ |x − x_prev|²` pulling towards the previous solution (0: off).
+    pub smoothing: f64,
+    /// Wrench weights `W` of the fallback `|W (Γ x − u)|²`, `[f_x, f_y, f_z, τ_x, τ_y, τ_z]`.
+    /// Default: torques 10× forces, so attitude is kept before translation.
+    pub wrench_weights: [f64; 6],
+    /// `ρ` of the fallback's `ρ Σ w_i |f_i|²`, which keeps it strictly convex.
+    pub regularization: f64,
+    /// Interior-point iteration limit.
+    pub max_iter: u32,
+    /// Absolute and relative duality-gap tolerance and feasibility tolerance.
+    pub tolerance: f64,
+    /// Time limit per solve, s (`inf`: none).
+    pub time_limit: f64,
+}
+
+impl Default for TiltSettings {
+    fn default() -> Self {
+        Self {
+            thrust_set: ThrustSet::Soc,
+            rotor_weights: Vec::new(),
+            smoothing: 0.0,
+            wrench_weights: [1.0, 1.0, 1.0, 10.0, 10.0, 10.0],
+            regularization: 1e-6,
+            max_iter: 100,
+            tolerance: 1e-8,
+            time_limit: f64::INFINITY,
+        }
+    }
+}
+
+impl TiltSettings {
+    /// Sets the thrust set.
+    pub fn with_thrust_set(mut self, set: ThrustSet) -> Self {
+        self.thrust_set = set;
+        self
+    }
+    /// Sets the per-rotor cost weights.
+    pub fn with_rotor_weights(mut self, weights: Vec<f64>) -> Self {
+        self.rotor_weights = weights;
+        self
+    }
+    /// Sets `λ`.
+    pub fn with_smoothing(mut self, smoothing: f64) -> Self {
+        self.smoothing = smoothing;
+        self
+    }
+    /// Sets `W`.
+    pub fn with_wrench_weights(mut self, weights: [f64; 6]) -> Self {
+        self.wrench_weights = weights;
+        self
+    }
+
+    pub(crate) fn rotor_weight(&self, i: usize) -> f64 {
+        self.rotor_weights.get(i).copied().unwrap_or(1.0)
+    }
+
+    /// Checks every value against a vehicle of `n` rotors.
+    pub fn validate(&self, n: usize) -> Result<(), TiltError> {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if let ThrustSet::Polytope { facets } = self.thrust_set {
+            if !(1..=1024).contains(&facets) {
+                return Err(TiltError::invalid("facets", "an integer in [1, 1024]"));
+            }
+        }
+        if !(self.rotor_weights.is_empty() || self.rotor_weights.len() == n) {
+            return Err(TiltError::invalid("rotor_weights", "one weight per rotor"));
+        }
+        if !self.rotor_weights.iter().all(|&w| positive(w)) {
+            return Err(TiltError::invalid("rotor_weights", "finite and > 0"));
+        }
+        if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
+            return Err(TiltError::invalid("smoothing", "finite and >= 0"));
+        }
+        if !self.wrench_weights.iter().all(|&w| positive(w)) {
+            return Err(TiltError::invalid(
+                "wrench_weights",
+                "six finite values > 0",
+            ));
+        }
+        if !positive(self.regularization) {
+            return Err(TiltError::invalid("regularization", "finite and > 0"));
+        }
+        if self.max_iter == 0 {
+            return Err(TiltError::invalid("max_iter", ">= 1"));
+        }
+        if !(positive(self.tolerance) && self.tolerance < 1.0) {
+            return Err(TiltError::invalid("tolerance", "in (0, 1)"));
+        }
+        if self.time_limit.is_nan() || self.time_limit <= 0.0 {
+            return Err(TiltError::invalid("time_limit", "> 0 (inf for none)"));
+        }
+        Ok(())
+    }
+
+    /// Clarabel's settings: presolve off so that `b` and `q` can be updated in place.
+    pub(crate) fn clarabel(&self) -> DefaultSettings<f64> {
+        DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .max_iter(self.max_iter)
+            .time_limit(self.time_limit)
+            .tol_gap_abs(self.tolerance)
+            .tol_gap_rel(self.tolerance)
+            .tol_feas(self.tolerance)
+            .build()
+            .unwrap_or_default()
+    }
+}
