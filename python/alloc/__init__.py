@@ -9,6 +9,13 @@ Planar hexacopters (Ducard & Hua, IEEE Access 2023):
 >>> r.omega.shape
 (6,)
 
+Vectoring-rotor multicopters (Nery, Bezerra & Santos):
+
+>>> veh = alloc.TiltRotorVehicle.nery_bezerra_santos()
+>>> qp = alloc.TiltAllocator(veh, thrust_set="soc")
+>>> qp.allocate([0.0, 0.0, 4.905, 0.0, 0.0, 0.0]).status   # [fx, fy, fz, tx, ty, tz]
+'solved'
+
 Signs, orderings and units follow the project's conventions (SI throughout).
 """
 
@@ -23,6 +30,13 @@ from alloc._alloc import (
     InvalidParameterError,
     NonFiniteInputError,
     Reachable,
+    Rotor,
+    TiltAllocation,
+    TiltAllocator,
+    TiltBatchAllocation,
+    TiltPseudoInverse,
+    TiltRelaxed,
+    TiltRotorVehicle,
     __version__,
     reachable,
 )
@@ -38,6 +52,13 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteInputError",
     "Reachable",
+    "Rotor",
+    "TiltAllocation",
+    "TiltAllocator",
+    "TiltBatchAllocation",
+    "TiltPseudoInverse",
+    "TiltRelaxed",
+    "TiltRotorVehicle",
     "__version__",
     "reachable",
 ]

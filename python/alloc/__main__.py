@@ -1,4 +1,4 @@
-"""Command line: `python -m alloc demo [--out DIR]`."""
+"""Command line: `python -m alloc demo [--out DIR]`, `python -m alloc table1 [--samples K]`."""
 
 from __future__ import annotations
 
@@ -13,11 +13,19 @@ def main(argv: list[str] | None = None) -> int:
         "demo", help="CCA vs WCA on the paper's examples, and the attainable hexagons as a PNG"
     )
     demo.add_argument("--out", default="out", help="folder for the PNG (default: out)")
+    table = commands.add_parser("table1", help="regenerate Table 1 of the vectoring-rotor paper")
+    table.add_argument("--samples", type=int, default=1000, help="random wrenches (default 1000)")
+    table.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    table.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     if args.command == "demo":
         from alloc.demo import run
 
         run(args.out)
+    elif args.command == "table1":
+        from alloc.table1 import run as run_table1
+
+        run_table1(args.samples, args.seed, args.json)
     return 0
 
 

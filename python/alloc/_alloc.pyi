@@ -17,6 +17,13 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteInputError",
     "Reachable",
+    "Rotor",
+    "TiltAllocation",
+    "TiltAllocator",
+    "TiltBatchAllocation",
+    "TiltPseudoInverse",
+    "TiltRelaxed",
+    "TiltRotorVehicle",
     "__version__",
     "reachable",
 ]
@@ -174,3 +181,173 @@ class Reachable:
 
 def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = None) -> Reachable:
     """Reachable sets of WCA and CCA at `thrust` (0 outside `[T̄_min, T̄_max]`)."""
+
+_ThrustSet = Literal["soc", "polytope"]
+_Status = Literal["solved", "saturated", "max_iterations", "max_time", "numerical_error"]
+
+@final
+class Rotor:
+    """One vectoring rotor: position, rotor frame `D^{r/b}` (rows x_r, y_r, z_r), limits."""
+
+    def __new__(
+        cls,
+        position: _ArrayLike,
+        *,
+        kf: float,
+        kt: float,
+        omega_min: float,
+        omega_max: float,
+        tilt_max: float,
+        spin: float,
+        orientation: _ArrayLike | None = None,
+    ) -> Rotor: ...
+    @property
+    def position(self) -> npt.NDArray[_Float]: ...
+    @property
+    def orientation(self) -> npt.NDArray[_Float]: ...
+    @property
+    def spin(self) -> float: ...
+    @property
+    def kf(self) -> float: ...
+    @property
+    def kt(self) -> float: ...
+    @property
+    def omega_min(self) -> float: ...
+    @property
+    def omega_max(self) -> float: ...
+    @property
+    def tilt_max(self) -> float: ...
+    def __eq__(self, value: object, /) -> bool: ...
+
+@final
+class TiltRotorVehicle:
+    """A fully actuated multicopter with n one-axis vectoring rotors."""
+
+    def __new__(cls, rotors: list[Rotor]) -> TiltRotorVehicle: ...
+    @staticmethod
+    def regular(
+        n: int,
+        arm: float,
+        kf: float,
+        kt: float,
+        omega_min: float,
+        omega_max: float,
+        tilt_max: float,
+    ) -> TiltRotorVehicle: ...
+    @staticmethod
+    def nery_bezerra_santos() -> TiltRotorVehicle:
+        """The hexacopter of Section 4 of the tilt paper."""
+    @property
+    def n(self) -> int: ...
+    @property
+    def rotors(self) -> list[Rotor]: ...
+    @property
+    def effectiveness_matrix(self) -> npt.NDArray[_Float]:
+        """`Γ`, shape (6, 2n): `[f; τ] = Γ x`, x = (f_y, f_z) per rotor in rotor axes."""
+    def __len__(self) -> int: ...
+
+@final
+class TiltAllocation:
+    """One vectoring-rotor allocation."""
+
+    @property
+    def omega(self) -> npt.NDArray[_Float]:
+        """Rotor speeds, rad/s, shape (n,)."""
+    @property
+    def tilt(self) -> npt.NDArray[_Float]:
+        """Tilt angles, rad, shape (n,)."""
+    @property
+    def thrust(self) -> npt.NDArray[_Float]:
+        """Planar thrust (f_y, f_z) per rotor, shape (n, 2)."""
+    @property
+    def achieved(self) -> npt.NDArray[_Float]:
+        """The wrench produced, shape (6,)."""
+    @property
+    def status(self) -> _Status: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def violations(self) -> int:
+        """Bounds the raw output violated before the final clip."""
+
+@final
+class TiltBatchAllocation:
+    """Vectoring-rotor allocations of a batch, one row per command."""
+
+    @property
+    def omega(self) -> npt.NDArray[_Float]: ...
+    @property
+    def tilt(self) -> npt.NDArray[_Float]: ...
+    @property
+    def thrust(self) -> npt.NDArray[_Float]: ...
+    @property
+    def achieved(self) -> npt.NDArray[_Float]: ...
+    @property
+    def status(self) -> npt.NDArray[np.str_]: ...
+    @property
+    def cost(self) -> npt.NDArray[_Float]: ...
+    @property
+    def iterations(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def violations(self) -> npt.NDArray[np.uint32]: ...
+    def __len__(self) -> int: ...
+
+@final
+class TiltAllocator:
+    """Problem 2 of Nery, Bezerra & Santos on Clarabel, with a bounded fallback."""
+
+    def __new__(
+        cls,
+        vehicle: TiltRotorVehicle,
+        thrust_set: _ThrustSet = "soc",
+        facets: int = 8,
+        *,
+        rotor_weights: list[float] | None = None,
+        smoothing: float = 0.0,
+        wrench_weights: list[float] | None = None,
+        regularization: float = 1e-6,
+        max_iter: int = 100,
+        tolerance: float = 1e-8,
+        time_limit: float | None = None,
+    ) -> TiltAllocator: ...
+    @property
+    def thrust_set(self) -> _ThrustSet: ...
+    @property
+    def vehicle(self) -> TiltRotorVehicle: ...
+    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+
+@final
+class TiltRelaxed:
+    """The relaxed allocator: the bounded least-squares program for every command."""
+
+    def __new__(
+        cls,
+        vehicle: TiltRotorVehicle,
+        thrust_set: _ThrustSet = "soc",
+        facets: int = 8,
+        *,
+        rotor_weights: list[float] | None = None,
+        smoothing: float = 0.0,
+        wrench_weights: list[float] | None = None,
+        regularization: float = 1e-6,
+        max_iter: int = 100,
+        tolerance: float = 1e-8,
+        time_limit: float | None = None,
+    ) -> TiltRelaxed: ...
+    @property
+    def vehicle(self) -> TiltRotorVehicle: ...
+    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+
+@final
+class TiltPseudoInverse:
+    """The pseudo-inverse allocator: x = Γ⁺ u, then speeds and tilts clipped."""
+
+    def __new__(cls, vehicle: TiltRotorVehicle) -> TiltPseudoInverse: ...
+    @property
+    def vehicle(self) -> TiltRotorVehicle: ...
+    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...

@@ -3,6 +3,7 @@
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use tilt_qp::TiltError;
 use wca_core::AllocError as CoreError;
 
 create_exception!(
@@ -30,7 +31,7 @@ create_exception!(
     "A command holds NaN or an infinity."
 );
 
-/// The single mapping from core errors to Python exceptions.
+/// The single mapping from hexacopter errors to Python exceptions.
 pub(crate) fn to_py(err: CoreError) -> PyErr {
     let message = err.to_string();
     match err {
@@ -39,6 +40,18 @@ pub(crate) fn to_py(err: CoreError) -> PyErr {
         | CoreError::UnknownMode => InvalidParameterError::new_err(message),
         CoreError::NonFiniteInput { .. } => NonFiniteInputError::new_err(message),
         CoreError::LengthMismatch { .. } => InvalidInputError::new_err(message),
+    }
+}
+
+/// The single mapping from vectoring-rotor errors to Python exceptions.
+pub(crate) fn tilt_to_py(err: TiltError) -> PyErr {
+    let message = err.to_string();
+    match err {
+        TiltError::InvalidParameter { .. } | TiltError::RankDeficient { .. } => {
+            InvalidParameterError::new_err(message)
+        }
+        TiltError::NonFiniteInput { .. } => NonFiniteInputError::new_err(message),
+        TiltError::Setup(_) => AllocError::new_err(message),
     }
 }
 

@@ -188,22 +188,29 @@ impl TiltAllocate for TiltAllocator {
         out.iterations = exact.iterations;
         out.cost = exact.cost;
         if solved(exact.status) {
-            out.status = TiltStatus::Solved;
             accept(&mut self.previous, &exact);
-        } else {
-            let failure = (!infeasible(exact.status)).then(|| TiltStatus::failure(exact.status));
-            let fallback = self.fallback.solve(u, &self.previous);
-            out.iterations += fallback.iterations;
-            out.cost = fallback.cost;
-            if solved(fallback.status) {
-                out.status = failure.unwrap_or(TiltStatus::Saturated);
-                accept(&mut self.previous, &fallback);
-            } else {
-                // Keep the previous command, which respects every bound.
-                out.status = failure.unwrap_or(TiltStatus::failure(fallback.status));
-            }
+            out.finish(&self.vehicle, &self.previous);
+            out.status = TiltStatus::Solved;
+            return Ok(());
         }
+        // Not producible within C (or the solve failed): the bounded fallback.
+        let failure = (!infeasible(exact.status)).then(|| TiltStatus::failure(exact.status));
+        let fallback = self.fallback.solve(u, &self.previous);
+        out.iterations += fallback.iterations;
+        out.cost = fallback.cost;
+        let fallback_status = fallback.status;
+        if solved(fallback_status) {
+            accept(&mut self.previous, &fallback);
+        }
+        // Otherwise the previous command stays: it respects every bound.
         out.finish(&self.vehicle, &self.previous);
+        out.status = if !solved(fallback_status) {
+            failure.unwrap_or(TiltStatus::failure(fallback_status))
+        } else if produced(u, &out.achieved) {
+            TiltStatus::Solved
+        } else {
+            TiltStatus::Saturated
+        };
         Ok(())
     }
 }

@@ -75,6 +75,11 @@ impl Conic {
         self.healthy &= self.solver.update_b(&data).is_ok();
     }
 
+    /// Rewrites the values of `P` (same pattern).
+    fn set_p(&mut self, p: &CscMatrix<f64>) {
+        self.healthy &= self.solver.update_P(p).is_ok();
+    }
+
     fn set_q(&mut self, values: impl IntoIterator<Item = f64>) {
         for (slot, v) in self.q.iter_mut().zip(values) {
             *slot = v;
@@ -210,12 +215,20 @@ impl ExactProblem {
 
 /// The bounded fallback and the relaxed allocator: min `|W (Γ x − u)|² + ρ Σ w_i |f_i|²
 /// (+ λ |x − x_prev|²)` s.t. `x ∈ C`. Per command only `q` changes.
+///
+/// For huge commands `q` dwarfs `P` and the interior-point method stalls, so the whole
+/// objective is divided by `scale ≥ 1` (same minimiser): `P/scale`, `q/scale`.
 #[derive(Debug)]
 pub(crate) struct RelaxedProblem {
     conic: Conic,
     /// `−2 Γᵀ W²`, so that `q = −2 Γᵀ W² u − 2λ x_prev`.
     q_of_u: DMatrix<f64>,
     smoothing: f64,
+    p: CscMatrix<f64>,
+    p_scaled: CscMatrix<f64>,
+    /// `|q|∞` above which the objective is scaled down: what `P` gives at the largest thrust.
+    q_reference: f64,
+    scale: f64,
 }
 
 impl RelaxedProblem {
@@ -248,19 +261,41 @@ impl RelaxedProblem {
         );
         let a = csc(b.len(), &columns);
         let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel(), 0)?;
+        let largest_thrust = vehicle
+            .rotors()
+            .iter()
+            .map(|r| r.thrust_max())
+            .fold(0.0, f64::max);
+        let q_reference = hessian.amax() * largest_thrust;
         Ok(Self {
             conic,
             q_of_u: gamma.transpose() * &w2 * -2.0,
             smoothing: settings.smoothing,
+            p_scaled: p.clone(),
+            p,
+            q_reference,
+            scale: 1.0,
         })
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {
         let u = nalgebra::Vector6::from_column_slice(u);
-        let q = &self.q_of_u * u;
         let lambda = self.smoothing;
-        self.conic
-            .set_q(q.iter().zip(previous).map(|(qi, p)| qi - 2.0 * lambda * p));
-        self.conic.solve()
+        let mut q = &self.q_of_u * u;
+        for (qi, p) in q.iter_mut().zip(previous) {
+            *qi -= 2.0 * lambda * p;
+        }
+        let scale = (q.amax() / self.q_reference).max(1.0);
+        if scale != self.scale {
+            for (scaled, base) in self.p_scaled.nzval.iter_mut().zip(&self.p.nzval) {
+                *scaled = base / scale;
+            }
+            self.conic.set_p(&self.p_scaled);
+            self.scale = scale;
+        }
+        self.conic.set_q(q.iter().map(|qi| qi / scale));
+        let mut outcome = self.conic.solve();
+        outcome.cost *= scale;
+        outcome
     }
 }
