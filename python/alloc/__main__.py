@@ -1,4 +1,4 @@
-"""Command line: `python -m alloc demo [--out DIR]`, `python -m alloc table1 [--samples K]`."""
+"""Command line: `python -m alloc reproduce|demo|table1`."""
 
 from __future__ import annotations
 
@@ -17,11 +17,22 @@ def main(argv: list[str] | None = None) -> int:
     table.add_argument("--samples", type=int, default=1000, help="random wrenches (default 1000)")
     table.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     table.add_argument("--json", default=None, help="also write the results to this JSON file")
+    rep = commands.add_parser(
+        "reproduce", help="run every flight scenario, write report and figures"
+    )
+    rep.add_argument(
+        "--out", default="out", help="folder for report.md and the PNGs (default: out)"
+    )
+    rep.add_argument("--quick", action="store_true", help="a short smoke run of every scenario")
     args = parser.parse_args(argv)
     if args.command == "demo":
         from alloc.demo import run
 
         run(args.out)
+    elif args.command == "reproduce":
+        from alloc.sim.report import reproduce
+
+        reproduce(args.out, args.quick)
     elif args.command == "table1":
         from alloc.table1 import run as run_table1
 

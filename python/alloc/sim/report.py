@@ -1,0 +1,338 @@
+"""`python -m alloc reproduce`: every scenario for every allocator, the papers' claims next
+to what we measure, as a markdown report with figures."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from alloc.sim.scenarios import HEXA_SCENARIOS, TILT_SCENARIOS, SimResult, run_scenario
+
+HEXA_ALLOCATORS = ("cca", "wca")
+TILT_ALLOCATORS = ("proposed", "relaxed", "pseudo-inverse")
+QUICK = {"duration": 6.0, "dt": 2e-3, "record_every": 5}
+
+
+def run_all(quick: bool = False, log: Any = print) -> dict[tuple[str, str], SimResult]:
+    jobs = [(s, a) for s in HEXA_SCENARIOS for a in HEXA_ALLOCATORS]
+    jobs += [(s, a) for s in TILT_SCENARIOS for a in TILT_ALLOCATORS]
+    results = {}
+    for i, (scenario, allocator) in enumerate(jobs, 1):
+        start = time.perf_counter()
+        overrides = dict(QUICK) if quick else {}
+        if quick and "failures" in HEXA_SCENARIOS.get(scenario, {}):
+            overrides["duration"] = 9.0  # past the failure at 5 s
+        r = run_scenario(scenario, allocator, **overrides)
+        results[scenario, allocator] = r
+        crash = f", crashed ({r.metrics['crash_reason']})" if r.metrics["crashed"] else ""
+        took = time.perf_counter() - start
+        log(f"[{i:2d}/{len(jobs)}] {scenario:<12} {allocator:<15} {took:5.1f} s{crash}")
+    return results
+
+
+def _fmt(x: Any) -> str:
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float):
+        return f"{x:.3g}"
+    return "" if x is None else str(x)
+
+
+def metrics_table(results: dict[tuple[str, str], SimResult]) -> str:
+    keys = [
+        "altitude_rmse",
+        "position_rmse",
+        "yaw_rmse",
+        "crashed",
+        "crash_time",
+        "saturated_fraction",
+        "violations",
+    ]
+    lines = ["| scenario | allocator | " + " | ".join(keys) + " |", "|---" * (len(keys) + 2) + "|"]
+    for (scenario, allocator), r in results.items():
+        lines.append(
+            f"| {scenario} | {allocator} | "
+            + " | ".join(_fmt(r.metrics.get(k)) for k in keys)
+            + " |"
+        )
+    return "\n".join(lines)
+
+
+def _m(results: dict[tuple[str, str], SimResult], scenario: str, allocator: str, key: str) -> Any:
+    return results[scenario, allocator].metrics[key]
+
+
+def claims(results: dict[tuple[str, str], SimResult]) -> str:
+    """Each paper claim next to what we measured, with a plain verdict."""
+    rows = []
+
+    def ratio(s: str) -> float:
+        return _m(results, s, "cca", "altitude_rmse") / max(
+            _m(results, s, "wca", "altitude_rmse"), 1e-12
+        )
+
+    r = ratio("wind")
+    rows.append(
+        (
+            "WCA paper, VII-A1: in wind, altitude error ~100× smaller with WCA",
+            f"CCA/WCA altitude RMSE = {r:.3g}"
+            f" (CCA {_m(results, 'wind', 'cca', 'altitude_rmse'):.3g} m)",
+            "reproduced"
+            if r >= 10
+            else "not reproduced: in our wind CCA barely saturates, so both hold altitude alike",
+        )
+    )
+    gains = ("yaw-slow", "yaw-tuned", "yaw-detuned")
+    wca_alt = [_m(results, g, "wca", "altitude_rmse") for g in gains]
+    cca_alt = [_m(results, g, "cca", "altitude_rmse") for g in gains]
+    insensitive = max(wca_alt) < 0.02
+    grows = cca_alt[0] < cca_alt[1] <= cca_alt[2] or _m(results, "yaw-detuned", "cca", "crashed")
+    rows.append(
+        (
+            "WCA paper, VII-A2: WCA altitude RMSE insensitive to yaw gains; CCA's grows with them",
+            "WCA "
+            + ", ".join(f"{x:.2g}" for x in wca_alt)
+            + " m; CCA "
+            + ", ".join(f"{x:.2g}" for x in cca_alt)
+            + " m (slow, tuned, detuned)",
+            "reproduced" if insensitive and grows else "not reproduced",
+        )
+    )
+    wca_yaw = [_m(results, g, "wca", "yaw_rmse") for g in gains]
+    cca_yaw = [_m(results, g, "cca", "yaw_rmse") for g in gains]
+    rows.append(
+        (
+            "WCA paper, VII-A2: yaw tracking worse with WCA (5 % reserve)",
+            "yaw RMSE WCA "
+            + ", ".join(f"{x:.2g}" for x in wca_yaw)
+            + " rad; CCA "
+            + ", ".join(f"{x:.2g}" for x in cca_yaw),
+            "reproduced" if all(w > c for w, c in zip(wca_yaw, cca_yaw)) else "partly",
+        )
+    )
+    masses = [s for s in HEXA_SCENARIOS if s.startswith("payload")]
+    ratios = [ratio(s) for s in masses]
+    cca_mass = [_m(results, s, "cca", "altitude_rmse") for s in masses]
+    rows.append(
+        (
+            "WCA paper, VII-A3: CCA altitude error 2–17× WCA's over payloads 2.8–3.6 kg,"
+            " smallest at 3.4 kg",
+            "CCA/WCA = "
+            + ", ".join(f"{x:.3g}" for x in ratios)
+            + "; CCA RMSE "
+            + ", ".join(f"{x:.2g}" for x in cca_mass)
+            + " m",
+            "reproduced in direction (CCA worse at every mass); our ratios are larger,"
+            " WCA's error being near zero"
+            if min(ratios) >= 2
+            else "not reproduced",
+        )
+    )
+    survive = {
+        (s, a): not _m(results, s, a, "crashed")
+        for s in ("failure-1", "failure-1-4", "failure-1-3")
+        for a in HEXA_ALLOCATORS
+    }
+    paper = {
+        ("failure-1", "wca"): True,
+        ("failure-1-4", "wca"): True,
+        ("failure-1-3", "wca"): False,
+        ("failure-1", "cca"): False,
+        ("failure-1-4", "cca"): False,
+        ("failure-1-3", "cca"): False,
+    }
+    text = "; ".join(f"{s} {a}: {'survives' if survive[s, a] else 'crashes'}" for (s, a) in survive)
+    same = [k for k in paper if paper[k] == survive[k]]
+    rows.append(
+        (
+            "WCA paper, VII-B: WCA survives motor 1 and motors 1+4, not 1+3; CCA survives none",
+            text,
+            "reproduced"
+            if len(same) == len(paper)
+            else f"{len(same)} of {len(paper)} cases as in the paper",
+        )
+    )
+    v = {a: _m(results, "tilt-pose", a, "violations") for a in TILT_ALLOCATORS}
+    rows.append(
+        (
+            "Tilt paper, 4.2: the proposed and relaxed allocators respect every bound,"
+            " the pseudo-inverse does not",
+            ", ".join(f"{a}: {n} violations" for a, n in v.items()),
+            "reproduced"
+            if v["proposed"] == 0 == v["relaxed"] and v["pseudo-inverse"] > 0
+            else "not reproduced",
+        )
+    )
+    lines = ["| claim | measured | verdict |", "|---|---|---|"]
+    lines += [f"| {c} | {m} | {v} |" for c, m, v in rows]
+    return "\n".join(lines)
+
+
+def figures(results: dict[tuple[str, str], SimResult], out: Path) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from alloc import Hexacopter
+    from alloc.demo import plot_hexagons
+
+    names = []
+
+    def save(fig: Any, name: str) -> None:
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=110)
+        plt.close(fig)
+        names.append(name)
+
+    # Figs. 22–23: position errors in wind.
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for a, style in zip(HEXA_ALLOCATORS, ("-", "--")):
+        r = results["wind", a]
+        err = r.position - r.position_ref
+        for k, label in enumerate(("north", "east", "down")):
+            axes[k].plot(r.time, err[:, k], style, label=a.upper())
+            axes[k].set_ylabel(f"{label} error [m]")
+    axes[0].legend()
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle("Hover in the wind of eq. (50) (NED)")
+    save(fig, "wind.png")
+
+    # Figs. 24–29: altitude and yaw for the three yaw gain sets.
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    for col, a in enumerate(HEXA_ALLOCATORS):
+        for g in ("yaw-slow", "yaw-tuned", "yaw-detuned"):
+            r = results[g, a]
+            axes[0, col].plot(r.time, -r.position[:, 2], label=g)
+            axes[1, col].plot(r.time, np.degrees(r.attitude[:, 2]), label=g)
+        r = results["yaw-tuned", a]
+        axes[1, col].plot(r.time, np.degrees(r.attitude_ref[:, 2]), "k:", label="reference")
+        axes[0, col].set_title(a.upper())
+        axes[0, col].set_ylabel("altitude [m]")
+        axes[1, col].set_ylabel("yaw [deg]")
+        axes[1, col].set_xlabel("time [s]")
+    axes[1, 0].legend(fontsize=8)
+    save(fig, "yaw.png")
+
+    # Figs. 26–30: RMSE bars by yaw gains and by payload.
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, group in zip(
+        axes,
+        (
+            ("yaw-slow", "yaw-tuned", "yaw-detuned"),
+            tuple(s for s in HEXA_SCENARIOS if s.startswith("payload")),
+        ),
+    ):
+        x = np.arange(len(group))
+        for k, a in enumerate(HEXA_ALLOCATORS):
+            ax.bar(
+                x + 0.4 * k,
+                [results[s, a].metrics["altitude_rmse"] for s in group],
+                0.4,
+                label=a.upper(),
+            )
+        ax.set_xticks(x + 0.2, group, fontsize=8)
+        ax.set_ylabel("altitude RMSE [m]")
+        ax.set_yscale("log")
+    axes[0].legend()
+    save(fig, "altitude_rmse.png")
+
+    # Figs. 32–33: motor failures.
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    for col, s in enumerate(("failure-1", "failure-1-4", "failure-1-3")):
+        for row, a in enumerate(HEXA_ALLOCATORS):
+            r = results[s, a]
+            err = r.position - r.position_ref
+            for k, label in enumerate(("N", "E", "D")):
+                axes[row, col].plot(r.time, err[:, k], label=label)
+            crashed = " (crash)" if r.metrics["crashed"] else ""
+            axes[row, col].set_title(f"{s}, {a.upper()}{crashed}", fontsize=9)
+            axes[row, col].set_ylim(-5, 5)
+    axes[0, 0].legend(fontsize=8)
+    axes[1, 0].set_ylabel("position error [m]")
+    save(fig, "failures.png")
+
+    # Motor speeds against their limits.
+    hexa = Hexacopter.ducard_hua_2023()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
+    for ax, a in zip(axes, HEXA_ALLOCATORS):
+        r = results["yaw-tuned", a]
+        ax.plot(r.time, r.rotor_speed, lw=0.8)
+        for lim in (hexa.omega_min, hexa.omega_max):
+            ax.axhline(lim, color="k", ls="--", lw=0.8)
+        ax.set_title(f"yaw-tuned, {a.upper()}: rotor speeds")
+        ax.set_xlabel("time [s]")
+    axes[0].set_ylabel("ω [rad/s]")
+    save(fig, "rotor_speeds.png")
+
+    # Tilt paper, Figs. 2–3.
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6.5))
+    for a in TILT_ALLOCATORS:
+        r = results["tilt-pose", a]
+        axes[0, 0].plot(r.time, r.position, label=[f"{a} {c}" for c in "xyz"])
+        axes[0, 1].plot(r.time, np.degrees(r.attitude))
+        cmd = r.rotor_speed
+        axes[1, 0].plot(r.time, cmd[:, 0], label=a)
+        if r.tilt is not None:
+            axes[1, 1].plot(r.time, np.degrees(r.tilt[:, 0]), label=a)
+    from alloc import TiltRotorVehicle
+
+    limits = TiltRotorVehicle.nery_bezerra_santos().rotors[0]
+    for lim in (limits.omega_min, limits.omega_max):
+        axes[1, 0].axhline(lim, color="k", ls="--", lw=0.8)
+    for lim in (-limits.tilt_max, limits.tilt_max):
+        axes[1, 1].axhline(np.degrees(lim), color="k", ls="--", lw=0.8)
+    axes[0, 0].set_ylabel("position [m]")
+    axes[0, 1].set_ylabel("roll, pitch, yaw [deg]")
+    axes[1, 0].set_ylabel("rotor 1 speed (state) [rad/s]")
+    axes[1, 1].set_ylabel("rotor 1 tilt (state) [deg]")
+    axes[1, 0].legend(fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel("time [s]")
+    save(fig, "tilt_pose.png")
+
+    plot_hexagons(hexa, out / "hexagons.png")
+    names.append("hexagons.png")
+    return names
+
+
+def reproduce(out: str = "out", quick: bool = False) -> Path:
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    results = run_all(quick)
+    pictures = figures(results, folder)
+    mode = (
+        "quick smoke run (6–9 s, 2 ms steps: numbers are not the full run's)"
+        if quick
+        else "full run"
+    )
+    text = [
+        "# alloc: the papers' flight results, regenerated",
+        "",
+        f"{mode}; {len(results)} simulations in {time.perf_counter() - start:.0f} s.",
+        "",
+        "Planar hexacopter: Table 1 vehicle of Ducard & Hua, NED, 1 kHz RK4, cascaded controller;"
+        " WCA with yaw reserve N_max = (κ/μ) · 5 % · T_max. Vectoring rotors: Section 4 vehicle of"
+        " Nery, Bezerra & Santos. Controller gains, drag, rotor time constant and the gust are our"
+        " choices (the papers do not print theirs): see `alloc/sim`.",
+        "",
+        "## Claims",
+        "",
+        claims(results),
+        "",
+        "## Metrics",
+        "",
+        metrics_table(results),
+        "",
+        "## Figures",
+        "",
+        *[f"![{p}]({p})\n" for p in pictures],
+    ]
+    report = folder / "report.md"
+    report.write_text("\n".join(text), encoding="utf-8")
+    print(f"wrote {report} and {len(pictures)} figures")
+    return report

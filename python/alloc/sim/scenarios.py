@@ -1,0 +1,285 @@
+"""Named flight scenarios of both papers, run through any allocator's public `allocate`."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+import alloc
+from alloc.sim.hexacopter import YAW_GAINS, CascadedController, Failure, Gains, HexacopterPlant
+from alloc.sim.rigid_body import ACT, QUAT, Vec3, quaternion_to_euler, rk4_step, wrap_angle
+from alloc.sim.tilt import TiltPlant, WrenchController
+from alloc.sim.wind import CALM, PAPER_WIND, Gust, Wind
+
+#: WCA's yaw reserve: the paper reserves γ = 5 % "of the total thrust" for yaw; we read it
+#: as T_N = γ T_max, hence N_max = (κ/μ) γ T_max (0.0552 N·m on the Table 1 vehicle).
+YAW_RESERVE_FRACTION = 0.05
+
+HOVER_ALTITUDE = 10.0
+GUST = Gust((5.0, 3.0, 0.0), 20.0, 23.0)
+
+
+@dataclass
+class SimResult:
+    """Time series (rows at the recording rate) and summary metrics of one run."""
+
+    scenario: str
+    allocator: str
+    time: np.ndarray
+    position: np.ndarray
+    position_ref: np.ndarray
+    attitude: np.ndarray
+    attitude_ref: np.ndarray
+    rotor_speed: np.ndarray
+    command: np.ndarray
+    achieved: np.ndarray
+    tilt: np.ndarray | None = None
+    metrics: dict[str, Any] = field(default_factory=dict)
+
+
+def wca_yaw_reserve(hexa: alloc.Hexacopter, fraction: float = YAW_RESERVE_FRACTION) -> float:
+    return hexa.kappa / hexa.mu * fraction * hexa.thrust_max
+
+
+def _hexa_allocator(name: Any, hexa: alloc.Hexacopter) -> tuple[str, Any]:
+    if not isinstance(name, str):
+        return type(name).__name__, name
+    if name == "wca":
+        return name, alloc.WCA(hexa, yaw_reserve=wca_yaw_reserve(hexa))
+    if name == "cca":
+        return name, alloc.CCA(hexa)
+    raise alloc.InvalidParameterError(
+        f'hexacopter allocator must be "wca", "cca" or an object, got {name!r}'
+    )
+
+
+def _tilt_allocator(name: Any, vehicle: alloc.TiltRotorVehicle) -> tuple[str, Any]:
+    if not isinstance(name, str):
+        return type(name).__name__, name
+    makers: dict[str, Callable[[], Any]] = {
+        "proposed": lambda: alloc.TiltAllocator(vehicle),
+        "relaxed": lambda: alloc.TiltRelaxed(vehicle),
+        "pseudo-inverse": lambda: alloc.TiltPseudoInverse(vehicle),
+    }
+    if name not in makers:
+        raise alloc.InvalidParameterError(
+            'tilt allocator must be "proposed", "relaxed", "pseudo-inverse" or an object, '
+            f"got {name!r}"
+        )
+    return name, makers[name]()
+
+
+def yaw_steps(t: float, period: float = 5.0, amplitude: float = math.pi / 2) -> float:
+    """0, +a, 0, −a, … changing every `period` seconds, from `period` on."""
+    k = int(t // period)
+    return (0.0, amplitude, 0.0, -amplitude)[k % 4] if k > 0 else 0.0
+
+
+def _crash(
+    position: Sequence[float], velocity: Sequence[float], euler: Vec3, ground: float, upward_z: bool
+) -> str | None:
+    altitude = position[2] if upward_z else -position[2]
+    if (
+        not all(math.isfinite(x) for x in (*position, *velocity, *euler))
+        or max(map(abs, position)) > 1e3
+    ):
+        return "divergence"
+    if altitude <= ground and math.sqrt(sum(v * v for v in velocity)) > 1.0:
+        return "ground contact"
+    if abs(euler[0]) > math.radians(80) or abs(euler[1]) > math.radians(80):
+        return "attitude"
+    return None
+
+
+def _metrics(res: SimResult, upward_z: bool) -> dict[str, Any]:
+    err = res.position - res.position_ref
+    alt = err[:, 2]
+    yaw = np.array([wrap_angle(a) for a in res.attitude[:, 2] - res.attitude_ref[:, 2]])
+    return {
+        "altitude_rmse": float(np.sqrt(np.mean(alt**2))),
+        "max_altitude_error": float(np.max(np.abs(alt))),
+        "position_rmse": float(np.sqrt(np.mean(np.sum(err**2, axis=1)))),
+        "yaw_rmse": float(np.sqrt(np.mean(yaw**2))),
+    }
+
+
+def _run(
+    scenario: str,
+    allocator_name: str,
+    allocator: Any,
+    plant: Any,
+    controller: Callable[..., list[float]],
+    state: list[float],
+    position_ref: Callable[[float], Vec3],
+    attitude_ref: Callable[[float], Vec3],
+    duration: float,
+    dt: float,
+    record_every: int,
+    upward_z: bool,
+    tilt: bool,
+) -> SimResult:
+    steps = round(duration / dt)
+    rows: dict[str, list[Any]] = {k: [] for k in ("t", "p", "pr", "e", "er", "w", "u", "a", "tilt")}
+    crashed, crash_time, violations, saturated = None, None, 0, 0
+    n = plant.n if tilt else 6
+    for k in range(steps):
+        t = k * dt
+        p_ref, att_ref = position_ref(t), attitude_ref(t)
+        u = controller(state, p_ref, att_ref if tilt else att_ref[2], dt)
+        r = allocator.allocate(u)
+        if tilt:
+            plant.omega_command = r.omega.tolist()
+            plant.tilt_command = r.tilt.tolist()
+            violations += r.violations
+            saturated += r.status != "solved"
+        else:
+            plant.command = r.omega.tolist()
+            saturated += bool(r.saturated)
+        if k % record_every == 0:
+            euler = quaternion_to_euler(state[QUAT : QUAT + 4])
+            rows["t"].append(t)
+            rows["p"].append(state[0:3])
+            rows["pr"].append(p_ref)
+            rows["e"].append(euler)
+            rows["er"].append(att_ref)
+            rows["w"].append(state[ACT : ACT + n])
+            rows["u"].append(list(u))
+            rows["a"].append(r.achieved.tolist())
+            if tilt:
+                rows["tilt"].append(state[ACT + n : ACT + 2 * n])
+            reason = _crash(state[0:3], state[3:6], euler, 0.0, upward_z)
+            if reason:
+                crashed, crash_time = reason, t
+                break
+        state = rk4_step(plant.derivative, t, state, dt)
+    res = SimResult(
+        scenario=scenario,
+        allocator=allocator_name,
+        time=np.array(rows["t"]),
+        position=np.array(rows["p"]),
+        position_ref=np.array(rows["pr"]),
+        attitude=np.array(rows["e"]),
+        attitude_ref=np.array(rows["er"]),
+        rotor_speed=np.array(rows["w"]),
+        command=np.array(rows["u"]),
+        achieved=np.array(rows["a"]),
+        tilt=np.array(rows["tilt"]) if tilt else None,
+    )
+    res.metrics = _metrics(res, upward_z)
+    res.metrics.update(
+        crashed=crashed is not None,
+        crash_reason=crashed,
+        crash_time=crash_time,
+        saturated_fraction=saturated / max(1, min(steps, k + 1)),
+    )
+    if tilt:
+        res.metrics["violations"] = int(violations)
+    return res
+
+
+#: Per-scenario settings of the planar hexacopter: duration, mass, yaw gains, wind, failures.
+HEXA_SCENARIOS: dict[str, dict[str, Any]] = {
+    "wind": {"duration": 40.0, "wind": PAPER_WIND},
+    "yaw-slow": {"duration": 30.0, "yaw_gains": "slow", "yaw_steps": True},
+    "yaw-tuned": {"duration": 30.0, "yaw_gains": "tuned", "yaw_steps": True},
+    "yaw-detuned": {"duration": 30.0, "yaw_gains": "detuned", "yaw_steps": True},
+    **{
+        f"payload-{m}": {
+            "duration": 30.0,
+            "mass": float(m),
+            "yaw_gains": "tuned",
+            "yaw_steps": True,
+        }
+        for m in ("2.8", "3.2", "3.4", "3.6")
+    },
+    "failure-1": {"duration": 30.0, "failures": (1,), "wind": Wind(gusts=(GUST,))},
+    "failure-1-4": {"duration": 30.0, "failures": (1, 4), "wind": Wind(gusts=(GUST,))},
+    "failure-1-3": {"duration": 30.0, "failures": (1, 3), "wind": Wind(gusts=(GUST,))},
+}
+TILT_SCENARIOS: dict[str, dict[str, Any]] = {"tilt-pose": {"duration": 10.0}}
+SCENARIOS = (*HEXA_SCENARIOS, *TILT_SCENARIOS)
+FAILURE_TIME = 5.0
+
+
+def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResult:
+    """Runs scenario `name` (see `SCENARIOS`) and returns its time series and `metrics`
+    (`altitude_rmse`, `position_rmse`, `yaw_rmse`, `crashed`, …).
+
+    `allocator`: for the hexacopter `"wca"` (default) or `"cca"`, for `tilt-pose`
+    `"proposed"` (default), `"relaxed"` or `"pseudo-inverse"`, or any object with an
+    `allocate` method. Overrides: `duration`, `dt` (default 1 ms), `record_every` (default
+    10 steps), and for the hexacopter `mass`, `yaw_gains` (name or `(yaw, yaw_rate)`),
+    `wind`, `failures` (rotor numbers or `Failure` objects), `vehicle`.
+    """
+    if name in HEXA_SCENARIOS:
+        return _hexa(
+            name, "wca" if allocator is None else allocator, {**HEXA_SCENARIOS[name], **overrides}
+        )
+    if name in TILT_SCENARIOS:
+        return _tilt(
+            name,
+            "proposed" if allocator is None else allocator,
+            {**TILT_SCENARIOS[name], **overrides},
+        )
+    raise alloc.InvalidParameterError(f"unknown scenario {name!r}; known: {', '.join(SCENARIOS)}")
+
+
+def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
+    hexa = o.get("vehicle") or alloc.Hexacopter.ducard_hua_2023()
+    label, allocator = _hexa_allocator(allocator, hexa)
+    yaw_gains = o.get("yaw_gains", "tuned")
+    yaw, yaw_rate = YAW_GAINS[yaw_gains] if isinstance(yaw_gains, str) else yaw_gains
+    failures = tuple(
+        f if isinstance(f, Failure) else Failure(int(f), FAILURE_TIME)
+        for f in o.get("failures", ())
+    )
+    mass = o.get("mass", 2.8)
+    plant = HexacopterPlant(hexa, mass=mass, wind=o.get("wind", CALM), failures=failures)
+    # The vehicle is trimmed for its total mass, so a payload changes only what the motors
+    # must deliver (Section VII-A3), not the controller's model.
+    controller = CascadedController(Gains(yaw=yaw, yaw_rate=yaw_rate), mass=mass)
+    start = (0.0, 0.0, -HOVER_ALTITUDE)
+    steps = o.get("yaw_steps", False)
+    return _run(
+        name,
+        label,
+        allocator,
+        plant,
+        controller,
+        plant.initial_state(start),
+        lambda t: start,
+        lambda t: (0.0, 0.0, yaw_steps(t) if steps else 0.0),
+        o["duration"],
+        o.get("dt", 1e-3),
+        o.get("record_every", 10),
+        upward_z=False,
+        tilt=False,
+    )
+
+
+def _tilt(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
+    vehicle = o.get("vehicle") or alloc.TiltRotorVehicle.nery_bezerra_santos()
+    label, allocator = _tilt_allocator(allocator, vehicle)
+    plant = TiltPlant(vehicle)
+    target = (10.0, 10.0, HOVER_ALTITUDE + 10.0)
+    attitude = (math.radians(-30.0), math.radians(30.0), math.radians(30.0))
+    start = (0.0, 0.0, HOVER_ALTITUDE)
+    return _run(
+        name,
+        label,
+        allocator,
+        plant,
+        WrenchController(),
+        plant.initial_state(start),
+        lambda t: target,
+        lambda t: attitude,
+        o["duration"],
+        o.get("dt", 1e-3),
+        o.get("record_every", 10),
+        upward_z=True,
+        tilt=True,
+    )
