@@ -311,6 +311,7 @@ class TiltAllocator:
         max_iter: int = 100,
         tolerance: float = 1e-8,
         time_limit: float | None = None,
+        shortcut: bool = True,
     ) -> TiltAllocator: ...
     @property
     def thrust_set(self) -> _ThrustSet: ...
@@ -336,6 +337,7 @@ class TiltRelaxed:
         max_iter: int = 100,
         tolerance: float = 1e-8,
         time_limit: float | None = None,
+        shortcut: bool = True,
     ) -> TiltRelaxed: ...
     @property
     def vehicle(self) -> TiltRotorVehicle: ...

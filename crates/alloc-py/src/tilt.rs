@@ -344,6 +344,7 @@ fn settings(
     max_iter: u32,
     tolerance: f64,
     time_limit: Option<f64>,
+    shortcut: bool,
 ) -> PyResult<TiltSettings> {
     let thrust_set = match thrust_set {
         "soc" => ThrustSet::Soc,
@@ -364,6 +365,7 @@ fn settings(
         max_iter,
         tolerance,
         time_limit: time_limit.unwrap_or(f64::INFINITY),
+        shortcut,
     })
 }
 
@@ -374,7 +376,8 @@ pub(crate) struct PyTiltAllocator(TiltAllocator);
 impl PyTiltAllocator {
     #[new]
     #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
-                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None))]
+                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
+                        shortcut = true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vehicle: PyRef<'_, PyTiltRotorVehicle>,
@@ -387,6 +390,7 @@ impl PyTiltAllocator {
         max_iter: u32,
         tolerance: f64,
         time_limit: Option<f64>,
+        shortcut: bool,
     ) -> PyResult<Self> {
         let s = settings(
             thrust_set,
@@ -398,6 +402,7 @@ impl PyTiltAllocator {
             max_iter,
             tolerance,
             time_limit,
+            shortcut,
         )?;
         TiltAllocator::new(vehicle.0.clone(), s)
             .map(Self)
@@ -426,7 +431,8 @@ pub(crate) struct PyTiltRelaxed(TiltRelaxed);
 impl PyTiltRelaxed {
     #[new]
     #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
-                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None))]
+                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
+                        shortcut = true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vehicle: PyRef<'_, PyTiltRotorVehicle>,
@@ -439,6 +445,7 @@ impl PyTiltRelaxed {
         max_iter: u32,
         tolerance: f64,
         time_limit: Option<f64>,
+        shortcut: bool,
     ) -> PyResult<Self> {
         let s = settings(
             thrust_set,
@@ -450,6 +457,7 @@ impl PyTiltRelaxed {
             max_iter,
             tolerance,
             time_limit,
+            shortcut,
         )?;
         TiltRelaxed::new(vehicle.0.clone(), s)
             .map(Self)

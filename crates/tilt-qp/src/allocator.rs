@@ -6,6 +6,7 @@ use crate::error::TiltError;
 use crate::problem::{ExactProblem, Outcome, RelaxedProblem};
 use crate::sets::{clip, speed_and_tilt, violations};
 use crate::settings::TiltSettings;
+use crate::shortcut::Unconstrained;
 use crate::vehicle::TiltRotorVehicle;
 
 /// How an allocation ended. Never a panic: a failed solve is a status and the speeds and
@@ -139,6 +140,7 @@ pub struct TiltAllocator {
     settings: TiltSettings,
     exact: ExactProblem,
     fallback: RelaxedProblem,
+    unconstrained: Option<Unconstrained>,
     previous: Vec<f64>,
 }
 
@@ -158,6 +160,11 @@ impl TiltAllocator {
         Ok(Self {
             exact: ExactProblem::new(&vehicle, &settings)?,
             fallback: RelaxedProblem::new(&vehicle, &settings)?,
+            unconstrained: if settings.shortcut {
+                Some(Unconstrained::new(&vehicle, &settings)?)
+            } else {
+                None
+            },
             previous: upright(&vehicle),
             vehicle,
             settings,
@@ -184,6 +191,14 @@ impl TiltAllocate for TiltAllocator {
 
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
+        if let Some(shortcut) = self.unconstrained.as_mut() {
+            if let Some(cost) = shortcut.solve(u, &self.previous) {
+                self.previous.copy_from_slice(&shortcut.x);
+                out.finish(&self.vehicle, &self.previous);
+                (out.status, out.cost, out.iterations) = (TiltStatus::Solved, cost, 0);
+                return Ok(());
+            }
+        }
         let exact = self.exact.solve(u, &self.previous);
         out.iterations = exact.iterations;
         out.cost = exact.cost;

@@ -19,6 +19,7 @@ mod error;
 mod problem;
 mod sets;
 mod settings;
+mod shortcut;
 mod vehicle;
 
 pub use allocator::{

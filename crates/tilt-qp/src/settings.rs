@@ -26,6 +26,9 @@ pub struct TiltSettings {
     pub tolerance: f64,
     /// Time limit per solve, s (`inf`: none).
     pub time_limit: f64,
+    /// Try the closed-form optimum without the set constraint first; when it lies in `C` it
+    /// is Problem 2's optimum and no program is solved.
+    pub shortcut: bool,
 }
 
 impl Default for TiltSettings {
@@ -39,6 +42,7 @@ impl Default for TiltSettings {
             max_iter: 100,
             tolerance: 1e-8,
             time_limit: f64::INFINITY,
+            shortcut: true,
         }
     }
 }

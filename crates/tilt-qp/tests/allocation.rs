@@ -236,3 +236,55 @@ fn smoothing_pulls_towards_the_previous_solution() {
     };
     assert!(dist(&b) <= dist(&a) + 1e-12, "{} > {}", dist(&b), dist(&a));
 }
+
+/// The closed-form shortcut returns the program's optimum whenever it is taken: the same
+/// point and cost as the interior-point solution to the accuracy the latter reaches in `x`
+/// (about the square root of its 1e-8 gap tolerance).
+#[test]
+fn shortcut_equals_the_program() {
+    let vehicle = paper();
+    let mut taken = 0;
+    for (smoothing, weights) in [(0.0, vec![]), (2.0, vec![1.0, 2.0, 1.0, 3.0, 1.0, 1.0])] {
+        let settings = TiltSettings::default()
+            .with_smoothing(smoothing)
+            .with_rotor_weights(weights);
+        let mut fast = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
+        let mut slow = TiltAllocator::new(
+            vehicle.clone(),
+            TiltSettings {
+                shortcut: false,
+                ..settings
+            },
+        )
+        .unwrap();
+        for k in 0..200 {
+            let draws: Vec<(f64, f64)> = (0..6)
+                .map(|i| {
+                    (
+                        ((k * 7 + i * 3) % 17) as f64 / 17.0,
+                        ((k * 5 + i) % 13) as f64 / 13.0,
+                    )
+                })
+                .collect();
+            let u = vehicle.wrench(&inside(&vehicle, &draws, usize::MAX));
+            let (a, b) = (fast.allocate(&u).unwrap(), slow.allocate(&u).unwrap());
+            assert_eq!(a.status, b.status);
+            taken += usize::from(a.iterations == 0);
+            for (x, y) in a.thrust.iter().flatten().zip(b.thrust.iter().flatten()) {
+                assert!(
+                    (x - y).abs() <= 1e-4 * (1.0 + y.abs()),
+                    "{:?} vs {:?}",
+                    a.thrust,
+                    b.thrust
+                );
+            }
+            // Exact in `Γ x = u`, where the interior point is only within its tolerance
+            // (which also lets its cost dip below the true optimum's by ~1e-7).
+            for k in 0..6 {
+                assert!((a.achieved[k] - u[k]).abs() <= 1e-9 * (1.0 + u[k].abs()));
+            }
+            assert!((a.cost - b.cost).abs() <= 1e-6 * (1.0 + b.cost.abs()));
+        }
+    }
+    assert!(taken > 0, "the shortcut was never taken");
+}
