@@ -280,8 +280,8 @@ fn shortcut_equals_the_program() {
             }
             // Exact in `Γ x = u`, where the interior point is only within its tolerance
             // (which also lets its cost dip below the true optimum's by ~1e-7).
-            for k in 0..6 {
-                assert!((a.achieved[k] - u[k]).abs() <= 1e-9 * (1.0 + u[k].abs()));
+            for (got, want) in a.achieved.iter().zip(&u) {
+                assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()));
             }
             assert!((a.cost - b.cost).abs() <= 1e-6 * (1.0 + b.cost.abs()));
         }
