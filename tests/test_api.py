@@ -68,3 +68,16 @@ def test_attributes(hexa):
     r = alloc.reachable(hexa, 30.0)
     assert r.wca_vertices.shape == r.cca_vertices.shape == (6, 2)
     assert r.wca_l_max > r.cca_l_max > 0 and r.thrust == 30.0
+
+
+def test_large_batches_split_over_threads_give_the_same_rows(hexa):
+    wca = alloc.WCA(hexa, yaw_reserve=0.05)
+    V = wild_commands(np.random.default_rng(21), 50_000)  # above the parallel threshold
+    b = wca.allocate_batch(V)
+    parts = [wca.allocate_batch(V[i : i + 10_000]) for i in range(0, 50_000, 10_000)]
+    for name in ("omega", "omega_sq", "achieved", "weights", "saturated"):
+        joined = np.concatenate([getattr(p, name) for p in parts])
+        np.testing.assert_array_equal(getattr(b, name), joined)
+    V[45_000, 1] = np.nan
+    with pytest.raises(alloc.NonFiniteInputError, match="row 45000, component 1"):
+        wca.allocate_batch(V)

@@ -8,6 +8,10 @@ use crate::convert::{command, commands, real};
 use crate::errors::{to_py, InvalidParameterError};
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
+/// Batches from this many rows are split over threads, in chunks of `PARALLEL_CHUNK`
+/// (see BENCHMARKS.md for where the split starts to pay).
+const PARALLEL_ROWS: usize = 1 << 15;
+const PARALLEL_CHUNK: usize = 1 << 13;
 
 #[pyclass(frozen, eq, name = "Hexacopter", module = "alloc._alloc")]
 #[derive(Clone, PartialEq)]
@@ -200,7 +204,12 @@ fn allocate_many(
                 weights: w.as_chunks_mut().0,
                 saturated: sat,
             };
-            allocator.allocate_batch(cmds.as_chunks().0, out)
+            let cmds = cmds.as_chunks().0;
+            if cmds.len() >= PARALLEL_ROWS {
+                wca_core::allocate_batch_parallel(allocator, cmds, out, PARALLEL_CHUNK)
+            } else {
+                allocator.allocate_batch(cmds, out)
+            }
         })
         .map_err(to_py)?;
     }

@@ -1,15 +1,10 @@
-//! The allocators: one type per method behind the [`Allocator`] interface.
+//! The allocator interface, its result types, and the drivers that run a method's kernel on
+//! one command or, `LANES` at a time, on a batch.
 
-use core::str::FromStr;
-
-use crate::attainable::{alpha, beta, ThrustEnvelope};
 use crate::error::AllocError;
-use crate::math::{abs, sqrt};
 use crate::mixer::WeightedInverse;
+use crate::real::{Lanes, Real, LANES};
 use crate::vehicle::Hexacopter;
-use crate::weights::{edge_weights, hexagon_norm, interpolated_weights};
-
-const THIRD: f64 = 1.0 / 3.0;
 
 /// The result of one allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +36,15 @@ pub struct BatchOutput<'a> {
     pub weights: &'a mut [[f64; 3]],
     /// See [`Allocation::saturated`].
     pub saturated: &'a mut [bool],
+}
+
+/// Checks a batch before any row is allocated: output sizes match, every command is finite.
+pub(crate) fn validate(commands: &[[f64; 4]], out: &BatchOutput<'_>) -> Result<(), AllocError> {
+    out.check_rows(commands.len())?;
+    for (row, command) in commands.iter().enumerate() {
+        check_finite(command, row)?;
+    }
+    Ok(())
 }
 
 impl BatchOutput<'_> {
@@ -97,10 +101,7 @@ pub trait Allocator {
         commands: &[[f64; 4]],
         mut out: BatchOutput<'_>,
     ) -> Result<(), AllocError> {
-        out.check_rows(commands.len())?;
-        for (row, command) in commands.iter().enumerate() {
-            check_finite(command, row)?;
-        }
+        validate(commands, &out)?;
         for (row, command) in commands.iter().enumerate() {
             out.write(row, &self.allocate_finite(*command));
         }
@@ -108,196 +109,78 @@ pub trait Allocator {
     }
 }
 
-/// Clips squared speeds to `bounds` and derives speeds and the produced wrench;
-/// `saturated` says whether the clip changed anything.
+/// What a method decides for one command (or one per lane): weights, `Ω` before the final
+/// clip, and `1` where it reduced the command (`0` otherwise).
+pub(crate) struct Decision<R> {
+    pub weights: [R; 3],
+    pub omega_sq: [R; 6],
+    pub reduced: R,
+}
+
+/// A method's law, written once over [`Real`].
+pub(crate) trait Kernel {
+    /// Whether clipping `Ω` to its bounds counts as saturation (CCA) or only removes
+    /// rounding (WCA, whose `Ω` is within bounds by construction).
+    const REPORTS_CLIPPING: bool;
+    fn mixer(&self) -> &WeightedInverse;
+    fn bounds(&self) -> (f64, f64);
+    fn decide<R: Real>(&self, command: [R; 4]) -> Decision<R>;
+}
+
+/// Clipped squared speeds, speeds and the wrench they produce.
 #[inline(always)]
-fn finish(
-    inverse: &WeightedInverse,
+fn finish<R: Real>(
+    mixer: &WeightedInverse,
     bounds: (f64, f64),
-    raw: [f64; 6],
-    weights: [f64; 3],
-) -> Allocation {
-    let omega_sq = raw.map(|x| x.max(bounds.0).min(bounds.1));
-    let clipped = omega_sq.iter().zip(&raw).any(|(c, r)| c != r);
+    raw: [R; 6],
+) -> ([R; 6], [R; 6], [R; 4]) {
+    let (lo, hi) = (R::splat(bounds.0), R::splat(bounds.1));
+    let omega_sq = raw.map(|x| x.max(lo).min(hi));
+    (omega_sq.map(R::sqrt), omega_sq, mixer.wrench(&omega_sq))
+}
+
+#[inline(always)]
+pub(crate) fn allocate_one<K: Kernel>(kernel: &K, command: [f64; 4]) -> Allocation {
+    let d = kernel.decide(command);
+    let (omega, omega_sq, achieved) = finish(kernel.mixer(), kernel.bounds(), d.omega_sq);
+    let clipped = K::REPORTS_CLIPPING && omega_sq != d.omega_sq;
     Allocation {
-        omega: omega_sq.map(sqrt),
+        omega,
         omega_sq,
-        achieved: inverse.wrench(&omega_sq),
-        weights,
-        saturated: clipped,
+        achieved,
+        weights: d.weights,
+        saturated: d.reduced != 0.0 || clipped,
     }
 }
 
-/// The classical allocator (CCA): `Ω = A⁺ v` (eqs. 9–10), clipped to `[ω_min², ω_max²]`
-/// (Section III-G).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cca {
-    hexa: Hexacopter,
-    inverse: WeightedInverse,
-    bounds: (f64, f64),
-}
-
-impl Cca {
-    /// The classical allocator for `hexa`.
-    pub fn new(hexa: Hexacopter) -> Self {
-        Self {
-            hexa,
-            inverse: WeightedInverse::new(&hexa),
-            bounds: hexa.omega_sq_bounds(),
+/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel.
+pub(crate) fn allocate_rows<K: Kernel>(
+    kernel: &K,
+    commands: &[[f64; 4]],
+    mut out: BatchOutput<'_>,
+) -> Result<(), AllocError> {
+    validate(commands, &out)?;
+    let (mixer, bounds) = (kernel.mixer(), kernel.bounds());
+    let (groups, rest) = commands.as_chunks::<LANES>();
+    for (g, group) in groups.iter().enumerate() {
+        let v: [Lanes; 4] = core::array::from_fn(|j| Lanes(core::array::from_fn(|i| group[i][j])));
+        let d = kernel.decide(v);
+        let (omega, omega_sq, achieved) = finish(mixer, bounds, d.omega_sq);
+        for i in 0..LANES {
+            let row = g * LANES + i;
+            let lane = |x: &[Lanes; 6]| core::array::from_fn(|j| x[j].0[i]);
+            out.omega[row] = lane(&omega);
+            out.omega_sq[row] = lane(&omega_sq);
+            out.achieved[row] = core::array::from_fn(|j| achieved[j].0[i]);
+            out.weights[row] = core::array::from_fn(|j| d.weights[j].0[i]);
+            let clipped =
+                K::REPORTS_CLIPPING && (0..6).any(|j| omega_sq[j].0[i] != d.omega_sq[j].0[i]);
+            out.saturated[row] = d.reduced.0[i] != 0.0 || clipped;
         }
     }
-}
-
-impl Allocator for Cca {
-    fn vehicle(&self) -> &Hexacopter {
-        &self.hexa
+    let start = groups.len() * LANES;
+    for (i, command) in rest.iter().enumerate() {
+        out.write(start + i, &allocate_one(kernel, *command));
     }
-
-    #[inline]
-    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        let weights = [THIRD; 3];
-        finish(
-            &self.inverse,
-            self.bounds,
-            self.inverse.omega_sq(weights, command),
-            weights,
-        )
-    }
-}
-
-/// How WCA chooses weights inside the WCA hexagon (Section V-E2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WcaMode {
-    /// Approach 2: `1/3` inside the CCA hexagon, eq. (48) between the two hexagons.
-    #[default]
-    Interpolated,
-    /// Approach 1: the edge weights of the torque's projection onto the WCA hexagon.
-    Edge,
-}
-
-impl WcaMode {
-    /// `"interpolated"` or `"edge"`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::Interpolated => "interpolated",
-            Self::Edge => "edge",
-        }
-    }
-}
-
-impl FromStr for WcaMode {
-    type Err = AllocError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "interpolated" => Ok(Self::Interpolated),
-            "edge" => Ok(Self::Edge),
-            _ => Err(AllocError::UnknownMode),
-        }
-    }
-}
-
-/// What WCA decides for a command before mixing: the weights and the command it produces.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WcaPlan {
-    /// `[a, b, c]`.
-    pub weights: [f64; 3],
-    /// `[T, L, M, N]` after thrust clamping, torque scaling and yaw limiting.
-    pub command: [f64; 4],
-    /// Whether any of the three reductions changed the command.
-    pub reduced: bool,
-}
-
-/// The weighted pseudo-inverse allocator of Ducard & Hua (Sections IV–VI).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Wca {
-    hexa: Hexacopter,
-    envelope: ThrustEnvelope,
-    mode: WcaMode,
-    inverse: WeightedInverse,
-    bounds: (f64, f64),
-}
-
-impl Wca {
-    /// WCA for `hexa` keeping `|N| ≤ yaw_reserve` (N·m) producible (Section VI).
-    pub fn new(hexa: Hexacopter, yaw_reserve: f64, mode: WcaMode) -> Result<Self, AllocError> {
-        Ok(Self {
-            hexa,
-            envelope: ThrustEnvelope::new(&hexa, yaw_reserve)?,
-            mode,
-            inverse: WeightedInverse::new(&hexa),
-            bounds: hexa.omega_sq_bounds(),
-        })
-    }
-
-    /// The thrust range and yaw limit in force.
-    pub const fn envelope(&self) -> &ThrustEnvelope {
-        &self.envelope
-    }
-
-    /// The weight mode.
-    pub const fn mode(&self) -> WcaMode {
-        self.mode
-    }
-
-    /// Weights and produced command for a finite `command`, before mixing.
-    #[inline(always)]
-    pub fn plan(&self, command: [f64; 4]) -> WcaPlan {
-        let [thrust_req, roll_req, pitch_req, yaw_req] = command;
-        let env = &self.envelope;
-        // Thrust first and the yaw reserve (Section VI).
-        let thrust = thrust_req.max(env.thrust_min()).min(env.thrust_max());
-        let yaw = yaw_req.max(-env.yaw_max()).min(env.yaw_max());
-        let (e, big_e) = env.normalized(thrust);
-        let wca_radius = 1.5 * alpha(e, big_e).max(0.0);
-        let cca_radius = beta(e, big_e).max(0.0);
-
-        // Normalised torque (eq. 23), handled through its direction so that no command,
-        // however large, overflows.
-        let torque_scale = thrust * self.hexa.arm();
-        let magnitude = abs(roll_req).max(abs(pitch_req)).max(f64::MIN_POSITIVE);
-        let (dir_l, dir_m) = (roll_req / magnitude, pitch_req / magnitude);
-        let dir_norm = hexagon_norm(dir_l, dir_m); // 0, or in [1, 1 + √3]
-        let norm = dir_norm * (magnitude / torque_scale);
-        // Outside the WCA hexagon: onto its boundary along the ray (Section V-E).
-        let to_edge = wca_radius / dir_norm.max(1.0);
-        let (edge_l, edge_m) = (dir_l * to_edge, dir_m * to_edge);
-        let inside = norm <= wca_radius;
-        let (l, m) = if inside {
-            (roll_req / torque_scale, pitch_req / torque_scale)
-        } else {
-            (edge_l, edge_m)
-        };
-
-        let edge = edge_weights(edge_l, edge_m, e, big_e);
-        let edge = if dir_norm > 0.0 { edge } else { [THIRD; 3] };
-        let weights = match self.mode {
-            WcaMode::Edge => edge,
-            WcaMode::Interpolated => {
-                interpolated_weights(norm.min(wca_radius), wca_radius, cca_radius, edge)
-            }
-        };
-        WcaPlan {
-            weights,
-            command: [thrust, l * torque_scale, m * torque_scale, yaw],
-            reduced: !inside || thrust != thrust_req || yaw != yaw_req,
-        }
-    }
-}
-
-impl Allocator for Wca {
-    fn vehicle(&self) -> &Hexacopter {
-        &self.hexa
-    }
-
-    #[inline]
-    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        let plan = self.plan(command);
-        // Eq. (20) keeps Ω within bounds by construction: the clip only removes rounding,
-        // so it is not reported as saturation.
-        let raw = self.inverse.omega_sq(plan.weights, plan.command);
-        Allocation {
-            saturated: plan.reduced,
-            ..finish(&self.inverse, self.bounds, raw, plan.weights)
-        }
-    }
+    Ok(())
 }

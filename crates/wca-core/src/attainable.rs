@@ -2,6 +2,7 @@
 
 use crate::error::AllocError;
 use crate::math::SQRT_3;
+use crate::real::Real;
 use crate::vehicle::Hexacopter;
 
 /// The thrust range and yaw limit WCA works within: with a yaw reserve `N_max`, the
@@ -56,21 +57,32 @@ impl ThrustEnvelope {
     /// The normalised thrust variables `(e, E) = (T̄_min/(3T), T̄_max/(3T))`, eq. (23).
     #[inline(always)]
     pub fn normalized(&self, thrust: f64) -> (f64, f64) {
-        let inv = 1.0 / (3.0 * thrust);
-        (self.thrust_min * inv, self.thrust_max * inv)
+        self.normalized_inverse(1.0 / thrust)
+    }
+
+    /// [`normalized`](Self::normalized) from `1/T`.
+    #[inline(always)]
+    pub(crate) fn normalized_inverse<R: Real>(&self, inv_thrust: R) -> (R, R) {
+        let inv = inv_thrust * R::splat(1.0 / 3.0);
+        (
+            R::splat(self.thrust_min) * inv,
+            R::splat(self.thrust_max) * inv,
+        )
     }
 }
 
 /// `α = min(1 − 3e, E − e, 3E − 1)`, eq. (40): the WCA hexagon's size.
 #[inline(always)]
-pub(crate) fn alpha(e: f64, big_e: f64) -> f64 {
-    (1.0 - 3.0 * e).min(big_e - e).min(3.0 * big_e - 1.0)
+pub(crate) fn alpha<R: Real>(e: R, big_e: R) -> R {
+    let (one, three) = (R::splat(1.0), R::splat(3.0));
+    (one - three * e).min(big_e - e).min(three * big_e - one)
 }
 
 /// `β = min(1 − 3e, 3E − 1)`, eqs. (24)–(26): the CCA hexagon's size.
 #[inline(always)]
-pub(crate) fn beta(e: f64, big_e: f64) -> f64 {
-    (1.0 - 3.0 * e).min(3.0 * big_e - 1.0)
+pub(crate) fn beta<R: Real>(e: R, big_e: R) -> R {
+    let (one, three) = (R::splat(1.0), R::splat(3.0));
+    (one - three * e).min(three * big_e - one)
 }
 
 /// The reachable `(L, M)` sets of both allocators at one thrust, with `|N| ≤ N_max`.

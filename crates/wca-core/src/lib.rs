@@ -22,15 +22,25 @@
 
 mod allocator;
 mod attainable;
+mod cca;
 mod error;
 mod math;
 mod mixer;
+#[cfg(feature = "rayon")]
+mod parallel;
+mod real;
 mod vehicle;
+mod wca;
 mod weights;
 
-pub use allocator::{Allocation, Allocator, BatchOutput, Cca, Wca, WcaMode, WcaPlan};
+pub use allocator::{Allocation, Allocator, BatchOutput};
 pub use attainable::{reachable, Reachable, ThrustEnvelope};
+pub use cca::Cca;
 pub use error::AllocError;
 pub use mixer::WeightedInverse;
+#[cfg(feature = "rayon")]
+pub use parallel::allocate_batch_parallel;
+pub use real::{Lanes, Real, LANES};
 pub use vehicle::Hexacopter;
+pub use wca::{Wca, WcaMode, WcaPlan};
 pub use weights::{edge_weights, hexagon_norm, interpolated_weights};

@@ -1,4 +1,4 @@
-//! The few float functions that need `std` or `libm`.
+//! The one float function that needs `std` or `libm`, and constants.
 
 #[cfg(feature = "std")]
 #[inline(always)]
@@ -12,16 +12,8 @@ pub(crate) fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
 }
 
-#[inline(always)]
-pub(crate) fn abs(x: f64) -> f64 {
-    libm::fabs(x)
-}
-
-/// `+1` for `x ≥ +0`, `-1` for `x ≤ -0`.
-#[inline(always)]
-pub(crate) fn sign(x: f64) -> f64 {
-    libm::copysign(1.0, x)
-}
-
 /// `√3`, to full precision.
 pub(crate) const SQRT_3: f64 = 1.732_050_807_568_877_2;
+
+/// `1/√3`.
+pub(crate) const FRAC_1_SQRT_3: f64 = 0.577_350_269_189_625_8;

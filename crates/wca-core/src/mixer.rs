@@ -1,4 +1,5 @@
 use crate::math::SQRT_3;
+use crate::real::Real;
 use crate::vehicle::{apply, Hexacopter};
 
 /// The weighted right inverse of eq. (20), `A_W⁺ = W Aᵀ (A W Aᵀ)⁻¹` with
@@ -33,20 +34,20 @@ impl WeightedInverse {
 
     /// `Ω = A_W⁺ v`, eqs. (20)–(21), for weights `[a, b, c]` and `v = [T, L, M, N]`.
     #[inline(always)]
-    pub fn omega_sq(&self, weights: [f64; 3], v: [f64; 4]) -> [f64; 6] {
+    pub fn omega_sq<R: Real>(&self, weights: [R; 3], v: [R; 4]) -> [R; 6] {
         let [a, b, c] = weights;
         let [t, l, m, n] = v;
-        let (ta, tb, tc) = (
-            a * t * self.thrust,
-            b * t * self.thrust,
-            c * t * self.thrust,
-        );
-        let (r, p, y) = (l * self.roll, m * self.pitch, n * self.yaw);
+        let thrust = t * R::splat(self.thrust);
+        let (ta, tb, tc) = (a * thrust, b * thrust, c * thrust);
+        let r = l * R::splat(self.roll);
+        let p = m * R::splat(self.pitch);
+        let y = n * R::splat(self.yaw);
+        let two_p = p + p;
         [
-            ta + 2.0 * p - y,
+            ta + two_p - y,
             tb - r + p + y,
             tc - r - p - y,
-            ta - 2.0 * p + y,
+            ta - two_p + y,
             tb + r - p - y,
             tc + r + p + y,
         ]
@@ -54,7 +55,7 @@ impl WeightedInverse {
 
     /// The wrench `A Ω`, eq. (6).
     #[inline(always)]
-    pub fn wrench(&self, omega_sq: &[f64; 6]) -> [f64; 4] {
+    pub fn wrench<R: Real>(&self, omega_sq: &[R; 6]) -> [R; 4] {
         apply(&self.forward, omega_sq)
     }
 }

@@ -1,5 +1,6 @@
 use crate::error::AllocError;
 use crate::math::SQRT_3;
+use crate::real::Real;
 
 /// A planar hexacopter as in Fig. 1 of the WCA paper: six rotors on a circle of radius
 /// `arm`, rotor 1 on the nose (+x) arm, spin directions alternating.
@@ -132,9 +133,9 @@ impl Hexacopter {
 
 /// `A x` for the 4 × 6 allocation matrix.
 #[inline(always)]
-pub(crate) fn apply(a: &[[f64; 6]; 4], x: &[f64; 6]) -> [f64; 4] {
+pub(crate) fn apply<R: Real>(a: &[[f64; 6]; 4], x: &[R; 6]) -> [R; 4] {
     core::array::from_fn(|r| {
-        let row = &a[r];
+        let row = a[r].map(R::splat);
         row[0] * x[0]
             + row[1] * x[1]
             + row[2] * x[2]

@@ -217,3 +217,139 @@ fn invalid_parameters_are_errors() {
     assert!(Wca::new(hexa, 0.999 * hexa.yaw_torque_max(), WcaMode::Edge).is_ok());
     assert!("fancy".parse::<WcaMode>().is_err());
 }
+
+type Outputs = (
+    Vec<[f64; 6]>,
+    Vec<[f64; 6]>,
+    Vec<[f64; 4]>,
+    Vec<[f64; 3]>,
+    Vec<bool>,
+);
+
+fn outputs(k: usize) -> Outputs {
+    (
+        vec![[0.0; 6]; k],
+        vec![[0.0; 6]; k],
+        vec![[0.0; 4]; k],
+        vec![[0.0; 3]; k],
+        vec![false; k],
+    )
+}
+
+/// The batch runs the law eight commands at a time; it must give exactly the single calls.
+#[test]
+fn lane_batches_equal_single_calls() {
+    let hexa = table1();
+    let mut rng = proptest::test_runner::TestRng::deterministic_rng(
+        proptest::test_runner::RngAlgorithm::ChaCha,
+    );
+    let commands: Vec<[f64; 4]> = (0..1003)
+        .map(|_| {
+            core::array::from_fn(|j| {
+                rng.random_range(-1.0..1.0) * [80.0, 8.0, 8.0, 0.5][j] + [30.0, 0.0, 0.0, 0.0][j]
+            })
+        })
+        .collect();
+    let wca = Wca::new(hexa, 0.05, WcaMode::Interpolated).unwrap();
+    let cca = Cca::new(hexa);
+    let (mut o, mut osq, mut a, mut w, mut s) = outputs(commands.len());
+    let out = wca_core::BatchOutput {
+        omega: &mut o,
+        omega_sq: &mut osq,
+        achieved: &mut a,
+        weights: &mut w,
+        saturated: &mut s,
+    };
+    wca.allocate_batch(&commands, out).unwrap();
+    for (i, c) in commands.iter().enumerate() {
+        let r = wca.allocate(*c).unwrap();
+        assert_eq!(
+            (o[i], osq[i], a[i], w[i], s[i]),
+            (r.omega, r.omega_sq, r.achieved, r.weights, r.saturated),
+            "row {i}"
+        );
+    }
+    let (mut o, mut osq, mut a, mut w, mut s) = outputs(commands.len());
+    let out = wca_core::BatchOutput {
+        omega: &mut o,
+        omega_sq: &mut osq,
+        achieved: &mut a,
+        weights: &mut w,
+        saturated: &mut s,
+    };
+    cca.allocate_batch(&commands, out).unwrap();
+    for (i, c) in commands.iter().enumerate() {
+        let r = cca.allocate(*c).unwrap();
+        assert_eq!(
+            (o[i], a[i], s[i]),
+            (r.omega, r.achieved, r.saturated),
+            "row {i}"
+        );
+    }
+}
+
+#[cfg(feature = "rayon")]
+#[test]
+fn parallel_batches_equal_sequential_ones() {
+    let wca = Wca::new(table1(), 0.05, WcaMode::Edge).unwrap();
+    let commands: Vec<[f64; 4]> = (0..5000)
+        .map(|i| {
+            let x = i as f64;
+            [
+                20.0 + (x * 0.37).sin() * 30.0,
+                (x * 0.11).cos() * 6.0,
+                (x * 0.07).sin() * 6.0,
+                (x * 0.5).cos() * 0.2,
+            ]
+        })
+        .collect();
+    let (mut o1, mut q1, mut a1, mut w1, mut s1) = outputs(commands.len());
+    let (mut o2, mut q2, mut a2, mut w2, mut s2) = outputs(commands.len());
+    wca.allocate_batch(
+        &commands,
+        wca_core::BatchOutput {
+            omega: &mut o1,
+            omega_sq: &mut q1,
+            achieved: &mut a1,
+            weights: &mut w1,
+            saturated: &mut s1,
+        },
+    )
+    .unwrap();
+    wca_core::allocate_batch_parallel(
+        &wca,
+        &commands,
+        wca_core::BatchOutput {
+            omega: &mut o2,
+            omega_sq: &mut q2,
+            achieved: &mut a2,
+            weights: &mut w2,
+            saturated: &mut s2,
+        },
+        333,
+    )
+    .unwrap();
+    assert_eq!((o1, a1, w1, s1), (o2, a2, w2, s2));
+    let mut bad = commands.clone();
+    bad[4321][2] = f64::INFINITY;
+    let (mut o, mut q, mut a, mut w, mut s) = outputs(bad.len());
+    let err = wca_core::allocate_batch_parallel(
+        &wca,
+        &bad,
+        wca_core::BatchOutput {
+            omega: &mut o,
+            omega_sq: &mut q,
+            achieved: &mut a,
+            weights: &mut w,
+            saturated: &mut s,
+        },
+        333,
+    );
+    assert_eq!(
+        err,
+        Err(wca_core::AllocError::NonFiniteInput {
+            row: 4321,
+            component: 2
+        })
+    );
+}

@@ -1,0 +1,63 @@
+use crate::allocator::{
+    allocate_one, allocate_rows, Allocation, Allocator, BatchOutput, Decision, Kernel,
+};
+use crate::error::AllocError;
+use crate::mixer::WeightedInverse;
+use crate::real::Real;
+use crate::vehicle::Hexacopter;
+
+/// The classical allocator (CCA): `Ω = A⁺ v` (eqs. 9–10), clipped to `[ω_min², ω_max²]`
+/// (Section III-G).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cca {
+    hexa: Hexacopter,
+    inverse: WeightedInverse,
+    bounds: (f64, f64),
+}
+
+impl Cca {
+    /// The classical allocator for `hexa`.
+    pub fn new(hexa: Hexacopter) -> Self {
+        Self {
+            hexa,
+            inverse: WeightedInverse::new(&hexa),
+            bounds: hexa.omega_sq_bounds(),
+        }
+    }
+}
+
+impl Kernel for Cca {
+    const REPORTS_CLIPPING: bool = true;
+    fn mixer(&self) -> &WeightedInverse {
+        &self.inverse
+    }
+    fn bounds(&self) -> (f64, f64) {
+        self.bounds
+    }
+    #[inline(always)]
+    fn decide<R: Real>(&self, command: [R; 4]) -> Decision<R> {
+        let weights = [R::splat(1.0 / 3.0); 3];
+        Decision {
+            weights,
+            omega_sq: self.inverse.omega_sq(weights, command),
+            reduced: R::splat(0.0),
+        }
+    }
+}
+
+impl Allocator for Cca {
+    fn vehicle(&self) -> &Hexacopter {
+        &self.hexa
+    }
+    #[inline]
+    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
+        allocate_one(self, command)
+    }
+    fn allocate_batch(
+        &self,
+        commands: &[[f64; 4]],
+        out: BatchOutput<'_>,
+    ) -> Result<(), AllocError> {
+        allocate_rows(self, commands, out)
+    }
+}
