@@ -81,3 +81,22 @@ def test_large_batches_split_over_threads_give_the_same_rows(hexa):
     V[45_000, 1] = np.nan
     with pytest.raises(alloc.NonFiniteInputError, match="row 45000, component 1"):
         wca.allocate_batch(V)
+
+
+def test_batch_into_a_previous_result(hexa):
+    wca = alloc.WCA(hexa, yaw_reserve=0.05)
+    rng = np.random.default_rng(4)
+    first = wild_commands(rng, 300)
+    second = wild_commands(rng, 300)
+    out = wca.allocate_batch(first)
+    again = wca.allocate_batch(second, out=out)
+    assert again is out
+    fresh = wca.allocate_batch(second)
+    for name in ("omega", "omega_sq", "achieved", "weights", "saturated"):
+        np.testing.assert_array_equal(getattr(out, name), getattr(fresh, name))
+    with pytest.raises(alloc.InvalidInputError, match="300 rows"):
+        wca.allocate_batch(second[:10], out=out)
+    with pytest.raises(alloc.InvalidInputError, match="BatchAllocation"):
+        wca.allocate_batch(second, out=np.zeros((300, 6)))
+    with pytest.raises(alloc.InvalidInputError, match="share memory"):
+        wca.allocate_batch(out.achieved, out=out)

@@ -246,3 +246,12 @@ def test_table1_runs(tmp_path):
     # The sampled wrenches are producible by construction.
     U = producible_wrenches(PAPER, 40, 3)
     assert U.shape == (40, 6)
+
+
+def test_bench_quick_runs(tmp_path):
+    from alloc.__main__ import main
+
+    assert main(["bench", "--quick", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "bench.json").read_text())
+    assert {"hexa_single", "hexa_batch", "tilt_peers", "tilt_rotor_count"} <= set(data)
+    assert (tmp_path / "bench.png").stat().st_size > 10_000

@@ -2,7 +2,7 @@
 
 use alloc_benches::{hexa_commands, PinvClip, Wls};
 use criterion::measurement::WallTime;
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use wca_core::{Allocator, BatchOutput, Cca, Hexacopter, Wca, WcaMode};
 
@@ -90,16 +90,17 @@ fn batch(c: &mut Criterion) {
     let wca = Wca::new(hexa, YAW_RESERVE, WcaMode::Interpolated).unwrap();
     let mut g = c.benchmark_group("hexa/batch");
     g.sample_size(10);
-    for k in [1_000, 10_000, 100_000, 1_000_000] {
+    for k in [1_000, 4_000, 16_000, 64_000, 256_000, 1_000_000] {
         let commands = hexa_commands(&hexa, k, 2);
         let mut buffers = Buffers::new(k);
         g.throughput(Throughput::Elements(k as u64));
         g.bench_function(format!("wca/{k}"), |b| {
-            b.iter_batched_ref(
-                || (),
-                |_| wca.allocate_batch(&commands, buffers.out()).unwrap(),
-                BatchSize::PerIteration,
-            )
+            b.iter(|| wca.allocate_batch(&commands, buffers.out()).unwrap())
+        });
+        g.bench_function(format!("wca-parallel/{k}"), |b| {
+            b.iter(|| {
+                wca_core::allocate_batch_parallel(&wca, &commands, buffers.out(), 1 << 13).unwrap()
+            })
         });
     }
     g.finish();

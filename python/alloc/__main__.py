@@ -1,4 +1,4 @@
-"""Command line: `python -m alloc reproduce|demo|table1`."""
+"""Command line: `python -m alloc reproduce|demo|table1|bench`."""
 
 from __future__ import annotations
 
@@ -24,6 +24,9 @@ def main(argv: list[str] | None = None) -> int:
         "--out", default="out", help="folder for report.md and the PNGs (default: out)"
     )
     rep.add_argument("--quick", action="store_true", help="a short smoke run of every scenario")
+    bench = commands.add_parser("bench", help="timings against NumPy, Clarabel-Python, cvxpy")
+    bench.add_argument("--out", default="out", help="folder for bench.md/json/png (default: out)")
+    bench.add_argument("--quick", action="store_true", help="a short run (numbers not meaningful)")
     args = parser.parse_args(argv)
     if args.command == "demo":
         from alloc.demo import run
@@ -33,6 +36,10 @@ def main(argv: list[str] | None = None) -> int:
         from alloc.sim.report import reproduce
 
         reproduce(args.out, args.quick)
+    elif args.command == "bench":
+        from alloc.bench import run as run_bench
+
+        run_bench(args.out, args.quick)
     elif args.command == "table1":
         from alloc.table1 import run as run_table1
 

@@ -142,7 +142,11 @@ class WCA:
     def thrust_max(self) -> float:
         """`T̄_max`, N."""
     def allocate(self, command: _ArrayLike) -> Allocation: ...
-    def allocate_batch(self, commands: _ArrayLike) -> BatchAllocation: ...
+    def allocate_batch(
+        self, commands: _ArrayLike, out: BatchAllocation | None = None
+    ) -> BatchAllocation:
+        """One row per command; with `out` (a result of as many rows) its arrays are
+        overwritten in place and it is returned, so repeated batches allocate nothing."""
 
 @final
 class CCA:
@@ -152,7 +156,11 @@ class CCA:
     @property
     def vehicle(self) -> Hexacopter: ...
     def allocate(self, command: _ArrayLike) -> Allocation: ...
-    def allocate_batch(self, commands: _ArrayLike) -> BatchAllocation: ...
+    def allocate_batch(
+        self, commands: _ArrayLike, out: BatchAllocation | None = None
+    ) -> BatchAllocation:
+        """One row per command; with `out` (a result of as many rows) its arrays are
+        overwritten in place and it is returned, so repeated batches allocate nothing."""
 
 @final
 class Reachable:
@@ -312,6 +320,7 @@ class TiltAllocator:
         tolerance: float = 1e-8,
         time_limit: float | None = None,
         shortcut: bool = True,
+        refinement: bool = False,
     ) -> TiltAllocator: ...
     @property
     def thrust_set(self) -> _ThrustSet: ...
@@ -338,6 +347,7 @@ class TiltRelaxed:
         tolerance: float = 1e-8,
         time_limit: float | None = None,
         shortcut: bool = True,
+        refinement: bool = False,
     ) -> TiltRelaxed: ...
     @property
     def vehicle(self) -> TiltRotorVehicle: ...

@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use wca_core::{Allocation, Allocator, BatchOutput, Cca, Hexacopter, Reachable, Wca, WcaMode};
 
 use crate::convert::{command, commands, real};
-use crate::errors::{to_py, InvalidParameterError};
+use crate::errors::{to_py, InvalidInputError, InvalidParameterError};
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
 /// Batches from this many rows are split over threads, in chunks of `PARALLEL_CHUNK`
@@ -167,60 +167,88 @@ fn allocate_one(allocator: &impl Allocator, ob: &Bound<'_, PyAny>) -> PyResult<P
     allocator.allocate(v).map(PyAllocation).map_err(to_py)
 }
 
+impl PyBatchAllocation {
+    fn zeros(py: Python<'_>, rows: usize) -> Self {
+        Self {
+            omega: PyArray2::<f64>::zeros(py, [rows, 6], false).unbind(),
+            omega_sq: PyArray2::<f64>::zeros(py, [rows, 6], false).unbind(),
+            achieved: PyArray2::<f64>::zeros(py, [rows, 4], false).unbind(),
+            weights: PyArray2::<f64>::zeros(py, [rows, 3], false).unbind(),
+            saturated: PyArray1::<bool>::from_vec(py, vec![false; rows]).unbind(),
+            rows,
+        }
+    }
+}
+
 fn allocate_many(
     allocator: &(impl Allocator + Sync),
     ob: &Bound<'_, PyAny>,
-) -> PyResult<PyBatchAllocation> {
+    out: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Py<PyBatchAllocation>> {
     let py = ob.py();
     let input = commands::<4>(ob, COMMAND_LAYOUT)?;
     let rows = input.shape()[0];
-    let omega = PyArray2::<f64>::zeros(py, [rows, 6], false);
-    let omega_sq = PyArray2::<f64>::zeros(py, [rows, 6], false);
-    let achieved = PyArray2::<f64>::zeros(py, [rows, 4], false);
-    let weights = PyArray2::<f64>::zeros(py, [rows, 3], false);
-    let saturated = PyArray1::<bool>::from_vec(py, vec![false; rows]);
-    {
-        let (mut w_omega, mut w_omega_sq, mut w_achieved, mut w_weights, mut w_saturated) = (
-            omega.readwrite(),
-            omega_sq.readwrite(),
-            achieved.readwrite(),
-            weights.readwrite(),
-            saturated.readwrite(),
-        );
-        let slices = (
-            input.as_slice()?,
-            w_omega.as_slice_mut()?,
-            w_omega_sq.as_slice_mut()?,
-            w_achieved.as_slice_mut()?,
-            w_weights.as_slice_mut()?,
-            w_saturated.as_slice_mut()?,
-        );
-        py.detach(|| {
-            let (cmds, o, osq, ach, w, sat) = slices;
-            let out = BatchOutput {
-                omega: o.as_chunks_mut().0,
-                omega_sq: osq.as_chunks_mut().0,
-                achieved: ach.as_chunks_mut().0,
-                weights: w.as_chunks_mut().0,
-                saturated: sat,
-            };
-            let cmds = cmds.as_chunks().0;
-            if cmds.len() >= PARALLEL_ROWS {
-                wca_core::allocate_batch_parallel(allocator, cmds, out, PARALLEL_CHUNK)
-            } else {
-                allocator.allocate_batch(cmds, out)
-            }
+    let out = out
+        .map(|o| {
+            o.cast::<PyBatchAllocation>().cloned().map_err(|_| {
+                InvalidInputError::new_err(
+                    "out must be a BatchAllocation returned by allocate_batch",
+                )
+            })
         })
-        .map_err(to_py)?;
-    }
-    Ok(PyBatchAllocation {
-        omega: omega.unbind(),
-        omega_sq: omega_sq.unbind(),
-        achieved: achieved.unbind(),
-        weights: weights.unbind(),
-        saturated: saturated.unbind(),
-        rows,
+        .transpose()?;
+    let target = match out {
+        None => Py::new(py, PyBatchAllocation::zeros(py, rows))?,
+        Some(o) if o.get().rows == rows => o.unbind(),
+        Some(o) => {
+            return Err(InvalidInputError::new_err(format!(
+                "out holds {} rows, the commands {rows}",
+                o.get().rows
+            )))
+        }
+    };
+    let b = target.get();
+    let shared = |_| InvalidInputError::new_err("out must not share memory with the commands");
+    let (omega, omega_sq, achieved, weights, saturated) = (
+        b.omega.bind(py),
+        b.omega_sq.bind(py),
+        b.achieved.bind(py),
+        b.weights.bind(py),
+        b.saturated.bind(py),
+    );
+    let (mut w_omega, mut w_omega_sq, mut w_achieved, mut w_weights, mut w_saturated) = (
+        omega.try_readwrite().map_err(shared)?,
+        omega_sq.try_readwrite().map_err(shared)?,
+        achieved.try_readwrite().map_err(shared)?,
+        weights.try_readwrite().map_err(shared)?,
+        saturated.try_readwrite().map_err(shared)?,
+    );
+    let slices = (
+        input.as_slice()?,
+        w_omega.as_slice_mut()?,
+        w_omega_sq.as_slice_mut()?,
+        w_achieved.as_slice_mut()?,
+        w_weights.as_slice_mut()?,
+        w_saturated.as_slice_mut()?,
+    );
+    py.detach(|| {
+        let (cmds, o, osq, ach, w, sat) = slices;
+        let out = BatchOutput {
+            omega: o.as_chunks_mut().0,
+            omega_sq: osq.as_chunks_mut().0,
+            achieved: ach.as_chunks_mut().0,
+            weights: w.as_chunks_mut().0,
+            saturated: sat,
+        };
+        let cmds = cmds.as_chunks().0;
+        if cmds.len() >= PARALLEL_ROWS {
+            wca_core::allocate_batch_parallel(allocator, cmds, out, PARALLEL_CHUNK)
+        } else {
+            allocator.allocate_batch(cmds, out)
+        }
     })
+    .map_err(to_py)?;
+    Ok(target)
 }
 
 #[pyclass(frozen, name = "WCA", module = "alloc._alloc")]
@@ -282,8 +310,13 @@ impl PyWca {
     fn allocate(&self, command: &Bound<'_, PyAny>) -> PyResult<PyAllocation> {
         allocate_one(&self.0, command)
     }
-    fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> PyResult<PyBatchAllocation> {
-        allocate_many(&self.0, commands)
+    #[pyo3(signature = (commands, out = None))]
+    fn allocate_batch(
+        &self,
+        commands: &Bound<'_, PyAny>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyBatchAllocation>> {
+        allocate_many(&self.0, commands, out)
     }
     fn __repr__(&self) -> String {
         format!(
@@ -311,8 +344,13 @@ impl PyCca {
     fn allocate(&self, command: &Bound<'_, PyAny>) -> PyResult<PyAllocation> {
         allocate_one(&self.0, command)
     }
-    fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> PyResult<PyBatchAllocation> {
-        allocate_many(&self.0, commands)
+    #[pyo3(signature = (commands, out = None))]
+    fn allocate_batch(
+        &self,
+        commands: &Bound<'_, PyAny>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyBatchAllocation>> {
+        allocate_many(&self.0, commands, out)
     }
     fn __repr__(&self) -> String {
         format!("CCA({})", self.vehicle().__repr__())

@@ -345,6 +345,7 @@ fn settings(
     tolerance: f64,
     time_limit: Option<f64>,
     shortcut: bool,
+    refinement: bool,
 ) -> PyResult<TiltSettings> {
     let thrust_set = match thrust_set {
         "soc" => ThrustSet::Soc,
@@ -366,6 +367,7 @@ fn settings(
         tolerance,
         time_limit: time_limit.unwrap_or(f64::INFINITY),
         shortcut,
+        refinement,
     })
 }
 
@@ -377,7 +379,7 @@ impl PyTiltAllocator {
     #[new]
     #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
                         wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
-                        shortcut = true))]
+                        shortcut = true, refinement = false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vehicle: PyRef<'_, PyTiltRotorVehicle>,
@@ -391,6 +393,7 @@ impl PyTiltAllocator {
         tolerance: f64,
         time_limit: Option<f64>,
         shortcut: bool,
+        refinement: bool,
     ) -> PyResult<Self> {
         let s = settings(
             thrust_set,
@@ -403,6 +406,7 @@ impl PyTiltAllocator {
             tolerance,
             time_limit,
             shortcut,
+            refinement,
         )?;
         TiltAllocator::new(vehicle.0.clone(), s)
             .map(Self)
@@ -432,7 +436,7 @@ impl PyTiltRelaxed {
     #[new]
     #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
                         wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
-                        shortcut = true))]
+                        shortcut = true, refinement = false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         vehicle: PyRef<'_, PyTiltRotorVehicle>,
@@ -446,6 +450,7 @@ impl PyTiltRelaxed {
         tolerance: f64,
         time_limit: Option<f64>,
         shortcut: bool,
+        refinement: bool,
     ) -> PyResult<Self> {
         let s = settings(
             thrust_set,
@@ -458,6 +463,7 @@ impl PyTiltRelaxed {
             tolerance,
             time_limit,
             shortcut,
+            refinement,
         )?;
         TiltRelaxed::new(vehicle.0.clone(), s)
             .map(Self)

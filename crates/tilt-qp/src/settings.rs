@@ -29,6 +29,10 @@ pub struct TiltSettings {
     /// Try the closed-form optimum without the set constraint first; when it lies in `C` it
     /// is Problem 2's optimum and no program is solved.
     pub shortcut: bool,
+    /// Clarabel's iterative refinement of each KKT solve. Off by default: on these small,
+    /// regularised systems it leaves the iteration count and the accuracy the tests demand
+    /// unchanged and costs about a third of the solve time (BENCHMARKS.md).
+    pub refinement: bool,
 }
 
 impl Default for TiltSettings {
@@ -43,6 +47,7 @@ impl Default for TiltSettings {
             tolerance: 1e-8,
             time_limit: f64::INFINITY,
             shortcut: true,
+            refinement: false,
         }
     }
 }
@@ -111,11 +116,13 @@ impl TiltSettings {
         Ok(())
     }
 
-    /// Clarabel's settings: presolve off so that `b` and `q` can be updated in place.
+    /// Clarabel's settings: presolve off so that `b` and `q` can be updated in place;
+    /// refinement as asked.
     pub(crate) fn clarabel(&self) -> DefaultSettings<f64> {
         DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
+            .iterative_refinement_enable(self.refinement)
             .max_iter(self.max_iter)
             .time_limit(self.time_limit)
             .tol_gap_abs(self.tolerance)
