@@ -72,7 +72,7 @@ def test_attributes(hexa):
 
 def test_large_batches_split_over_threads_give_the_same_rows(hexa):
     wca = alloc.WCA(hexa, yaw_reserve=0.05)
-    V = wild_commands(np.random.default_rng(21), 50_000)  # above the parallel threshold
+    V = wild_commands(np.random.default_rng(21), 50_000)  # above the parallel threshold (16384)
     b = wca.allocate_batch(V)
     parts = [wca.allocate_batch(V[i : i + 10_000]) for i in range(0, 50_000, 10_000)]
     for name in ("omega", "omega_sq", "achieved", "weights", "saturated"):

@@ -10,7 +10,7 @@ use crate::errors::{to_py, InvalidInputError, InvalidParameterError};
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
 /// Batches from this many rows are split over threads, in chunks of `PARALLEL_CHUNK`
 /// (see BENCHMARKS.md for where the split starts to pay).
-const PARALLEL_ROWS: usize = 1 << 15;
+const PARALLEL_ROWS: usize = 1 << 14;
 const PARALLEL_CHUNK: usize = 1 << 13;
 
 #[pyclass(frozen, eq, name = "Hexacopter", module = "alloc._alloc")]
