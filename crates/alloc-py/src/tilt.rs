@@ -371,115 +371,69 @@ fn settings(
     })
 }
 
-#[pyclass(name = "TiltAllocator", module = "alloc._alloc")]
-pub(crate) struct PyTiltAllocator(TiltAllocator);
+/// A solver-backed allocator class: the same constructor (settings) and methods.
+macro_rules! solver_allocator {
+    ($class:ident, $name:literal, $inner:ident) => {
+        #[pyclass(name = $name, module = "alloc._alloc")]
+        pub(crate) struct $class($inner);
 
-#[pymethods]
-impl PyTiltAllocator {
-    #[new]
-    #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
-                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
-                        shortcut = true, refinement = false))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        vehicle: PyRef<'_, PyTiltRotorVehicle>,
-        thrust_set: &str,
-        facets: usize,
-        rotor_weights: Option<Vec<f64>>,
-        smoothing: f64,
-        wrench_weights: Option<[f64; 6]>,
-        regularization: f64,
-        max_iter: u32,
-        tolerance: f64,
-        time_limit: Option<f64>,
-        shortcut: bool,
-        refinement: bool,
-    ) -> PyResult<Self> {
-        let s = settings(
-            thrust_set,
-            facets,
-            rotor_weights,
-            smoothing,
-            wrench_weights,
-            regularization,
-            max_iter,
-            tolerance,
-            time_limit,
-            shortcut,
-            refinement,
-        )?;
-        TiltAllocator::new(vehicle.0.clone(), s)
-            .map(Self)
-            .map_err(tilt_to_py)
-    }
-    #[getter]
-    fn thrust_set(&self) -> &'static str {
-        self.0.settings().thrust_set.name()
-    }
-    #[getter]
-    fn vehicle(&self) -> PyTiltRotorVehicle {
-        PyTiltRotorVehicle(self.0.vehicle().clone())
-    }
-    fn allocate(&mut self, command: &Bound<'_, PyAny>) -> PyResult<PyTiltAllocation> {
-        tilt_one(&mut self.0, command)
-    }
-    fn allocate_batch(&mut self, commands: &Bound<'_, PyAny>) -> PyResult<PyTiltBatch> {
-        tilt_many(&mut self.0, commands)
-    }
+        #[pymethods]
+        impl $class {
+            #[new]
+            #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None,
+                                smoothing = 0.0, wrench_weights = None, regularization = 1e-6,
+                                max_iter = 100, tolerance = 1e-8, time_limit = None, shortcut = true,
+                                refinement = false))]
+            #[allow(clippy::too_many_arguments)]
+            fn new(
+                vehicle: PyRef<'_, PyTiltRotorVehicle>,
+                thrust_set: &str,
+                facets: usize,
+                rotor_weights: Option<Vec<f64>>,
+                smoothing: f64,
+                wrench_weights: Option<[f64; 6]>,
+                regularization: f64,
+                max_iter: u32,
+                tolerance: f64,
+                time_limit: Option<f64>,
+                shortcut: bool,
+                refinement: bool,
+            ) -> PyResult<Self> {
+                let s = settings(
+                    thrust_set,
+                    facets,
+                    rotor_weights,
+                    smoothing,
+                    wrench_weights,
+                    regularization,
+                    max_iter,
+                    tolerance,
+                    time_limit,
+                    shortcut,
+                    refinement,
+                )?;
+                $inner::new(vehicle.0.clone(), s).map(Self).map_err(tilt_to_py)
+            }
+            #[getter]
+            fn thrust_set(&self) -> &'static str {
+                self.0.settings().thrust_set.name()
+            }
+            #[getter]
+            fn vehicle(&self) -> PyTiltRotorVehicle {
+                PyTiltRotorVehicle(self.0.vehicle().clone())
+            }
+            fn allocate(&mut self, command: &Bound<'_, PyAny>) -> PyResult<PyTiltAllocation> {
+                tilt_one(&mut self.0, command)
+            }
+            fn allocate_batch(&mut self, commands: &Bound<'_, PyAny>) -> PyResult<PyTiltBatch> {
+                tilt_many(&mut self.0, commands)
+            }
+        }
+    };
 }
 
-#[pyclass(name = "TiltRelaxed", module = "alloc._alloc")]
-pub(crate) struct PyTiltRelaxed(TiltRelaxed);
-
-#[pymethods]
-impl PyTiltRelaxed {
-    #[new]
-    #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None, smoothing = 0.0,
-                        wrench_weights = None, regularization = 1e-6, max_iter = 100, tolerance = 1e-8, time_limit = None,
-                        shortcut = true, refinement = false))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        vehicle: PyRef<'_, PyTiltRotorVehicle>,
-        thrust_set: &str,
-        facets: usize,
-        rotor_weights: Option<Vec<f64>>,
-        smoothing: f64,
-        wrench_weights: Option<[f64; 6]>,
-        regularization: f64,
-        max_iter: u32,
-        tolerance: f64,
-        time_limit: Option<f64>,
-        shortcut: bool,
-        refinement: bool,
-    ) -> PyResult<Self> {
-        let s = settings(
-            thrust_set,
-            facets,
-            rotor_weights,
-            smoothing,
-            wrench_weights,
-            regularization,
-            max_iter,
-            tolerance,
-            time_limit,
-            shortcut,
-            refinement,
-        )?;
-        TiltRelaxed::new(vehicle.0.clone(), s)
-            .map(Self)
-            .map_err(tilt_to_py)
-    }
-    #[getter]
-    fn vehicle(&self) -> PyTiltRotorVehicle {
-        PyTiltRotorVehicle(self.0.vehicle().clone())
-    }
-    fn allocate(&mut self, command: &Bound<'_, PyAny>) -> PyResult<PyTiltAllocation> {
-        tilt_one(&mut self.0, command)
-    }
-    fn allocate_batch(&mut self, commands: &Bound<'_, PyAny>) -> PyResult<PyTiltBatch> {
-        tilt_many(&mut self.0, commands)
-    }
-}
+solver_allocator!(PyTiltAllocator, "TiltAllocator", TiltAllocator);
+solver_allocator!(PyTiltRelaxed, "TiltRelaxed", TiltRelaxed);
 
 #[pyclass(name = "TiltPseudoInverse", module = "alloc._alloc")]
 pub(crate) struct PyTiltPseudoInverse(TiltPseudoInverse);

@@ -235,6 +235,7 @@ impl TiltAllocate for TiltAllocator {
 #[derive(Debug)]
 pub struct TiltRelaxed {
     vehicle: TiltRotorVehicle,
+    settings: TiltSettings,
     problem: RelaxedProblem,
     previous: Vec<f64>,
 }
@@ -247,7 +248,13 @@ impl TiltRelaxed {
             problem: RelaxedProblem::new(&vehicle, &settings)?,
             previous: upright(&vehicle),
             vehicle,
+            settings,
         })
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &TiltSettings {
+        &self.settings
     }
 }
 
