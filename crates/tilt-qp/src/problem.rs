@@ -159,8 +159,10 @@ fn thrust_set_rows(
 
 /// Per-variable diagonal of the cost `Σ w_i |f_i|² + λ |x − x_prev|²` (times 2, Clarabel's ½).
 fn cost_diagonal(settings: &TiltSettings, n: usize) -> Vec<f64> {
-    (0..2 * n)
-        .map(|j| 2.0 * (settings.rotor_weight(j / 2) + settings.smoothing))
+    settings
+        .cost_diagonal(n)
+        .into_iter()
+        .map(|d| 2.0 * d)
         .collect()
 }
 

@@ -78,6 +78,14 @@ impl TiltSettings {
         self.rotor_weights.get(i).copied().unwrap_or(1.0)
     }
 
+    /// `D = diag(w_i + λ)` over the `2n` variables: the cost is `xᵀ D x − 2λ x_prevᵀ x`
+    /// plus a constant.
+    pub(crate) fn cost_diagonal(&self, n: usize) -> Vec<f64> {
+        (0..2 * n)
+            .map(|j| self.rotor_weight(j / 2) + self.smoothing)
+            .collect()
+    }
+
     /// Checks every value against a vehicle of `n` rotors.
     pub fn validate(&self, n: usize) -> Result<(), TiltError> {
         let positive = |x: f64| x.is_finite() && x > 0.0;

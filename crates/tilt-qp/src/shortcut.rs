@@ -29,9 +29,7 @@ impl Unconstrained {
     pub fn new(vehicle: &TiltRotorVehicle, settings: &TiltSettings) -> Result<Self, TiltError> {
         let n2 = 2 * vehicle.len();
         let lambda = settings.smoothing;
-        let d: Vec<f64> = (0..n2)
-            .map(|j| settings.rotor_weight(j / 2) + lambda)
-            .collect();
+        let d = settings.cost_diagonal(vehicle.len());
         let gamma = vehicle.effectiveness();
         let d_inv = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
             n2,
