@@ -115,6 +115,8 @@ def test_deterministic_and_pluggable():
         sim.run_scenario("loop-the-loop")
     with pytest.raises(alloc.InvalidParameterError):
         sim.run_scenario("wind", "magic")
+    with pytest.raises(alloc.InvalidParameterError, match="dt"):
+        sim.run_scenario("wind", duration=0.0)
 
 
 def test_reproduce_quick(tmp_path):

@@ -95,7 +95,7 @@ def _crash(
     return None
 
 
-def _metrics(res: SimResult, upward_z: bool) -> dict[str, Any]:
+def _metrics(res: SimResult) -> dict[str, Any]:
     err = res.position - res.position_ref
     alt = err[:, 2]
     yaw = np.array([wrap_angle(a) for a in res.attitude[:, 2] - res.attitude_ref[:, 2]])
@@ -126,7 +126,9 @@ def _run(
     rows: dict[str, list[Any]] = {k: [] for k in ("t", "p", "pr", "e", "er", "w", "u", "a", "tilt")}
     crashed, crash_time, violations, saturated = None, None, 0, 0
     n = plant.n if tilt else 6
+    calls = 0
     for k in range(steps):
+        calls += 1
         t = k * dt
         p_ref, att_ref = position_ref(t), attitude_ref(t)
         u = controller(state, p_ref, att_ref if tilt else att_ref[2], dt)
@@ -169,12 +171,12 @@ def _run(
         achieved=np.array(rows["a"]),
         tilt=np.array(rows["tilt"]) if tilt else None,
     )
-    res.metrics = _metrics(res, upward_z)
+    res.metrics = _metrics(res)
     res.metrics.update(
         crashed=crashed is not None,
         crash_reason=crashed,
         crash_time=crash_time,
-        saturated_fraction=saturated / max(1, min(steps, k + 1)),
+        saturated_fraction=saturated / max(1, calls),
     )
     if tilt:
         res.metrics["violations"] = int(violations)
@@ -215,6 +217,11 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
     10 steps), and for the hexacopter `mass`, `yaw_gains` (name or `(yaw, yaw_rate)`),
     `wind`, `failures` (rotor numbers or `Failure` objects), `vehicle`.
     """
+    duration, dt = overrides.get("duration", 1.0), overrides.get("dt", 1e-3)
+    if not (math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= dt):
+        raise alloc.InvalidParameterError(
+            f"need 0 < dt <= duration, got dt={dt}, duration={duration}"
+        )
     if name in HEXA_SCENARIOS:
         return _hexa(
             name, "wca" if allocator is None else allocator, {**HEXA_SCENARIOS[name], **overrides}
