@@ -287,49 +287,89 @@ fn tilt_many(
             component,
         }));
     }
-    // Solved with the GIL released; results gathered in Rust, then handed to NumPy once.
-    let results = py
-        .detach(|| {
-            let mut out = TiltAllocation::new(n);
-            wrenches
-                .iter()
-                .map(|u| allocator.allocate_into(u, &mut out).map(|()| out.clone()))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .map_err(tilt_to_py)?;
-    let names: Vec<Bound<'_, PyString>> = results
+    // Solved with the GIL released into buffers sized once for the whole batch (nothing is
+    // allocated per row), then handed to NumPy without a copy.
+    let mut cols = TiltColumns::with_rows(rows, n);
+    py.detach(|| {
+        let mut out = TiltAllocation::new(n);
+        for u in wrenches {
+            allocator.allocate_into(u, &mut out)?;
+            cols.push(&out);
+        }
+        Ok(())
+    })
+    .map_err(tilt_to_py)?;
+    let names: Vec<Bound<'_, PyString>> = cols
+        .status
         .iter()
-        .map(|r| PyString::intern(py, r.status.name()))
+        .map(|s| PyString::intern(py, s))
         .collect();
     let status = py
         .import("numpy")?
         .getattr("asarray")?
         .call1((names, "U"))?;
+    let shape_err = |e: numpy::ndarray::ShapeError| InvalidInputError::new_err(e.to_string());
     Ok(PyTiltBatch {
-        omega: Array2::from_shape_fn((rows, n), |(k, i)| results[k].omega[i])
+        omega: Array2::from_shape_vec((rows, n), cols.omega)
+            .map_err(shape_err)?
             .into_pyarray(py)
             .unbind(),
-        tilt: Array2::from_shape_fn((rows, n), |(k, i)| results[k].tilt[i])
+        tilt: Array2::from_shape_vec((rows, n), cols.tilt)
+            .map_err(shape_err)?
             .into_pyarray(py)
             .unbind(),
-        thrust: Array3::from_shape_fn((rows, n, 2), |(k, i, c)| results[k].thrust[i][c])
+        thrust: Array3::from_shape_vec((rows, n, 2), cols.thrust)
+            .map_err(shape_err)?
             .into_pyarray(py)
             .unbind(),
-        achieved: Array2::from_shape_fn((rows, 6), |(k, c)| results[k].achieved[c])
+        achieved: Array2::from_shape_vec((rows, 6), cols.achieved)
+            .map_err(shape_err)?
             .into_pyarray(py)
             .unbind(),
         status: status.unbind(),
-        cost: Array1::from_iter(results.iter().map(|r| r.cost))
-            .into_pyarray(py)
-            .unbind(),
-        iterations: Array1::from_iter(results.iter().map(|r| r.iterations))
-            .into_pyarray(py)
-            .unbind(),
-        violations: Array1::from_iter(results.iter().map(|r| r.violations))
-            .into_pyarray(py)
-            .unbind(),
+        cost: Array1::from_vec(cols.cost).into_pyarray(py).unbind(),
+        iterations: Array1::from_vec(cols.iterations).into_pyarray(py).unbind(),
+        violations: Array1::from_vec(cols.violations).into_pyarray(py).unbind(),
         rows,
     })
+}
+
+/// A batch's results, column by column, row-major.
+struct TiltColumns {
+    omega: Vec<f64>,
+    tilt: Vec<f64>,
+    thrust: Vec<f64>,
+    achieved: Vec<f64>,
+    status: Vec<&'static str>,
+    cost: Vec<f64>,
+    iterations: Vec<u32>,
+    violations: Vec<u32>,
+}
+
+impl TiltColumns {
+    fn with_rows(rows: usize, n: usize) -> Self {
+        Self {
+            omega: Vec::with_capacity(rows * n),
+            tilt: Vec::with_capacity(rows * n),
+            thrust: Vec::with_capacity(rows * n * 2),
+            achieved: Vec::with_capacity(rows * 6),
+            status: Vec::with_capacity(rows),
+            cost: Vec::with_capacity(rows),
+            iterations: Vec::with_capacity(rows),
+            violations: Vec::with_capacity(rows),
+        }
+    }
+
+    fn push(&mut self, r: &TiltAllocation) {
+        self.omega.extend_from_slice(&r.omega);
+        self.tilt.extend_from_slice(&r.tilt);
+        self.thrust.extend_from_slice(r.thrust.as_flattened());
+        self.achieved.extend_from_slice(&r.achieved);
+        self.status.push(r.status.name());
+        self.cost.push(r.cost);
+        self.iterations.push(r.iterations);
+        self.violations.push(r.violations);
+    }
 }
 
 /// Solver and fallback settings shared by `TiltAllocator` and `TiltRelaxed`.

@@ -231,6 +231,7 @@ pub(crate) struct RelaxedProblem {
     /// `|q|∞` above which the objective is scaled down: what `P` gives at the largest thrust.
     q_reference: f64,
     scale: f64,
+    q: Vec<f64>,
 }
 
 impl RelaxedProblem {
@@ -277,17 +278,19 @@ impl RelaxedProblem {
             p,
             q_reference,
             scale: 1.0,
+            q: vec![0.0; 2 * n],
         })
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {
-        let u = nalgebra::Vector6::from_column_slice(u);
         let lambda = self.smoothing;
-        let mut q = &self.q_of_u * u;
-        for (qi, p) in q.iter_mut().zip(previous) {
-            *qi -= 2.0 * lambda * p;
+        // q = −2 Γᵀ W² u − 2λ x_prev, into a buffer kept between solves.
+        let mut largest = 0.0f64;
+        for (j, (qj, p)) in self.q.iter_mut().zip(previous).enumerate() {
+            *qj = (0..6).map(|r| self.q_of_u[(j, r)] * u[r]).sum::<f64>() - 2.0 * lambda * p;
+            largest = largest.max(qj.abs());
         }
-        let scale = (q.amax() / self.q_reference).max(1.0);
+        let scale = (largest / self.q_reference).max(1.0);
         if scale != self.scale {
             for (scaled, base) in self.p_scaled.nzval.iter_mut().zip(&self.p.nzval) {
                 *scaled = base / scale;
@@ -295,7 +298,7 @@ impl RelaxedProblem {
             self.conic.set_p(&self.p_scaled);
             self.scale = scale;
         }
-        self.conic.set_q(q.iter().map(|qi| qi / scale));
+        self.conic.set_q(self.q.iter().map(|qi| qi / scale));
         let mut outcome = self.conic.solve();
         outcome.cost *= scale;
         outcome
