@@ -85,6 +85,7 @@ def hexa_batch(
     p = np.linalg.pinv(hexa.allocation_matrix).T.copy()
     lo, hi = hexa.omega_min**2, hexa.omega_max**2
     wca = alloc.WCA(hexa, yaw_reserve=0.05)
+    cca = alloc.CCA(hexa)
     out = []
     for k in sizes:
         rng = np.random.default_rng(k)
@@ -103,10 +104,16 @@ def hexa_batch(
         def reuse(V: np.ndarray = V, into: alloc.BatchAllocation = reused) -> Any:
             return wca.allocate_batch(V, out=into)
 
-        base, ours, into = (_best(f, repeat) for f in (numpy_minimal, fresh, reuse))
+        def classical(V: np.ndarray = V) -> Any:
+            return cca.allocate_batch(V)
+
+        base, ours, into, cca_s = (
+            _best(f, repeat) for f in (numpy_minimal, fresh, reuse, classical)
+        )
         out.append(
             {
                 "rows": k,
+                "cca_s": cca_s,
                 "numpy_pinv_clip_s": base,
                 "wca_s": ours,
                 "wca_out_s": into,
@@ -116,6 +123,13 @@ def hexa_batch(
                 "speedup_out_vs_numpy": base / into,
             }
         )
+    # The NumPy reference, row by row, on the smallest batch only (it is slow on purpose).
+    k = sizes[0]
+    rng = np.random.default_rng(k)
+    V = np.column_stack([rng.uniform(5, 60, k), rng.normal(0, 2, (k, 2)), rng.normal(0, 0.05, k)])
+    veh = reference.Vehicle.of(hexa)
+    t = _best(lambda: reference.batch(reference.wca, veh, V, yaw_reserve=0.05), 1)
+    out[0]["reference_s"] = t
     return out
 
 
@@ -252,7 +266,7 @@ def render(results: dict[str, Any]) -> str:
     lines = [
         "## Planar hexacopter, one call from Python",
         "",
-        "| method | median ns | p99 ns | × baseline |",
+        "| method | median ns | p99 ns | time ÷ baseline |",
         "|---|---|---|---|",
     ]
     lines += [
@@ -274,11 +288,18 @@ def render(results: dict[str, Any]) -> str:
         f"{r['speedup_out_vs_numpy']:.2f} |"
         for r in results["hexa_batch"]
     ]
+    first = results["hexa_batch"][0]
+    lines += [
+        "",
+        f"CCA's batch of {first['rows']:,} rows takes {first['cca_s'] * 1e3:.3g} ms; the NumPy "
+        f"reference WCA, row by row, {first['reference_s'] * 1e3:.3g} ms "
+        f"({first['reference_s'] / first['wca_s']:.0f}× WCA's batch).",
+    ]
     lines += [
         "",
         "## Vectoring rotors, n = 6, exact cone, per command from Python",
         "",
-        "| method | median µs | p99 µs | max µs | × baseline |",
+        "| method | median µs | p99 µs | max µs | time ÷ baseline |",
         "|---|---|---|---|---|",
     ]
     lines += [
