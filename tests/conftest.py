@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from hypothesis import settings
 
 import alloc
 from alloc import reference
@@ -22,3 +23,8 @@ def wild_commands(rng: np.random.Generator, k: int) -> np.ndarray:
     )
     scale = 10.0 ** rng.uniform(-12, 12, (k, 4)) * rng.choice([-1.0, 1.0], (k, 4))
     return np.where(rng.random((k, 1)) < 0.8, typical, scale)
+
+
+# Hypothesis: the same examples on every run (CI stays deterministic), nothing written.
+settings.register_profile("deterministic", derandomize=True, database=None, print_blob=True)
+settings.load_profile("deterministic")

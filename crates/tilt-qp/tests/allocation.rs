@@ -110,8 +110,18 @@ fn sets() -> impl Strategy<Value = ThrustSet> {
     ]
 }
 
+/// A fixed seed, so every run tests the same cases (CI stays deterministic).
+fn deterministic(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20231212),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(deterministic(300))]
 
     /// Producible commands are produced exactly, within every bound.
     #[test]

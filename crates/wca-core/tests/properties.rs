@@ -34,8 +34,18 @@ fn rel_close(a: f64, b: f64, rel: f64, scale: f64) -> bool {
     (a - b).abs() <= rel * scale.max(1e-300)
 }
 
+/// A fixed seed, so every run tests the same cases (CI stays deterministic).
+fn deterministic(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20231212),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(4000))]
+    #![proptest_config(deterministic(4000))]
 
     /// Eq. (20) is a right inverse of `A` for every admissible weight triple.
     #[test]
