@@ -277,16 +277,7 @@ fn tilt_many(
     let wrenches = input.as_slice()?.as_chunks::<6>().0;
     // Every row is checked before the first solve, so a bad batch leaves the allocator's
     // state (its previous solution) as it was.
-    if let Some((row, component)) = wrenches
-        .iter()
-        .enumerate()
-        .find_map(|(row, u)| u.iter().position(|x| !x.is_finite()).map(|c| (row, c)))
-    {
-        return Err(tilt_to_py(tilt_qp::TiltError::NonFiniteInput {
-            row,
-            component,
-        }));
-    }
+    tilt_qp::check_wrenches(wrenches).map_err(tilt_to_py)?;
     // Solved with the GIL released into buffers sized once for the whole batch (nothing is
     // allocated per row), then handed to NumPy without a copy.
     let mut cols = TiltColumns::with_rows(rows, n);

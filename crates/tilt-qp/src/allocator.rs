@@ -108,8 +108,19 @@ impl TiltAllocation {
 }
 
 fn check_finite(u: &[f64; 6]) -> Result<(), TiltError> {
-    match u.iter().position(|x| !x.is_finite()) {
-        Some(component) => Err(TiltError::NonFiniteInput { row: 0, component }),
+    check_wrenches(core::slice::from_ref(u))
+}
+
+/// Checks that every wrench of a batch is finite, naming the first bad row and component;
+/// run before the first solve, so a bad batch leaves an allocator's state as it was.
+pub fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), TiltError> {
+    let bad = wrenches.iter().enumerate().find_map(|(row, u)| {
+        u.iter()
+            .position(|x| !x.is_finite())
+            .map(|component| (row, component))
+    });
+    match bad {
+        Some((row, component)) => Err(TiltError::NonFiniteInput { row, component }),
         None => Ok(()),
     }
 }

@@ -23,7 +23,8 @@ mod shortcut;
 mod vehicle;
 
 pub use allocator::{
-    TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed, TiltStatus,
+    check_wrenches, TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed,
+    TiltStatus,
 };
 pub use error::TiltError;
 pub use sets::{ThrustSet, BOUND_TOLERANCE};
