@@ -139,9 +139,9 @@ pub fn reachable(
 ) -> Result<Reachable, AllocError> {
     let envelope = ThrustEnvelope::new(hexa, yaw_reserve)?;
     if !thrust.is_finite() {
-        return Err(AllocError::NonFiniteInput {
-            row: 0,
-            component: 0,
+        return Err(AllocError::NonFiniteValue {
+            name: "thrust",
+            value: thrust,
         });
     }
     let inside = thrust >= envelope.thrust_min() && thrust <= envelope.thrust_max();

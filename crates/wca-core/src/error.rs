@@ -28,6 +28,14 @@ pub enum AllocError {
         /// Component within the row.
         component: usize,
     },
+    /// A scalar input (such as the thrust queried by [`reachable`](crate::reachable)) is NaN
+    /// or an infinity.
+    NonFiniteValue {
+        /// The input's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A batch's input and output slices differ in length.
     LengthMismatch {
         /// Rows in the commands.
@@ -63,6 +71,9 @@ impl fmt::Display for AllocError {
                     f,
                     "command row {row}, component {component} is not finite (NaN or inf)"
                 )
+            }
+            Self::NonFiniteValue { name, value } => {
+                write!(f, "{name} = {value} is not finite")
             }
             Self::LengthMismatch { expected, got } => {
                 write!(f, "batch output holds {got} rows, the commands {expected}")

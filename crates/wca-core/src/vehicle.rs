@@ -25,9 +25,29 @@ fn positive_finite(name: &'static str, value: f64) -> Result<f64, AllocError> {
     }
 }
 
+/// Bounds on every vehicle parameter and derived quantity the laws multiply or divide by:
+/// with these, and commands pre-scaled by powers of two into the same range, no intermediate
+/// of WCA or CCA over- or underflows. Physical vehicles sit many decades inside them.
+const SAFE_MIN: f64 = 1e-150;
+const SAFE_MAX: f64 = 1e150;
+
+fn in_safe_range(name: &'static str, value: f64) -> Result<(), AllocError> {
+    if (SAFE_MIN..=SAFE_MAX).contains(&value) {
+        Ok(())
+    } else {
+        Err(AllocError::InvalidParameter {
+            name,
+            value,
+            requirement: "within [1e-150, 1e150], so that no intermediate of the laws \
+                          over- or underflows",
+        })
+    }
+}
+
 impl Hexacopter {
     /// Validates and builds a vehicle: every parameter finite and positive,
-    /// `omega_min < omega_max`.
+    /// `omega_min < omega_max`, and every derived quantity (`ω²`, `T_min`, `T_max`, `μ/κ`,
+    /// `T l`) within `[1e-150, 1e150]`.
     ///
     /// `mu`: thrust coefficient N/(rad/s)²; `kappa`: reactive-torque coefficient
     /// N·m/(rad/s)²; `arm`: m; `omega_min`, `omega_max`: rotor speed limits in rad/s.
@@ -51,6 +71,24 @@ impl Hexacopter {
                 value: omega_max,
                 requirement: "greater than omega_min",
             });
+        }
+        let (omega_min_sq, omega_max_sq) = hexa.omega_sq_bounds();
+        let derived = [
+            ("mu", mu),
+            ("kappa", kappa),
+            ("arm", arm),
+            ("omega_min²", omega_min_sq),
+            ("omega_max²", omega_max_sq),
+            ("T_min = 6 mu omega_min²", hexa.thrust_min()),
+            ("T_max = 6 mu omega_max²", hexa.thrust_max()),
+            ("mu/kappa", mu / kappa),
+            ("kappa/mu", kappa / mu),
+            ("mu arm", mu * arm),
+            ("T_min arm", hexa.thrust_min() * arm),
+            ("T_max arm", hexa.thrust_max() * arm),
+        ];
+        for (name, value) in derived {
+            in_safe_range(name, value)?;
         }
         Ok(hexa)
     }
@@ -134,13 +172,9 @@ impl Hexacopter {
 /// `A x` for the 4 × 6 allocation matrix.
 #[inline(always)]
 pub(crate) fn apply<R: Real>(a: &[[f64; 6]; 4], x: &[R; 6]) -> [R; 4] {
-    core::array::from_fn(|r| {
-        let row = a[r].map(R::splat);
-        row[0] * x[0]
-            + row[1] * x[1]
-            + row[2] * x[2]
-            + row[3] * x[3]
-            + row[4] * x[4]
-            + row[5] * x[5]
+    let [x0, x1, x2, x3, x4, x5] = *x;
+    a.map(|row| {
+        let [a0, a1, a2, a3, a4, a5] = row.map(R::splat);
+        a0 * x0 + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4 + a5 * x5
     })
 }
