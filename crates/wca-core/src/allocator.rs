@@ -41,13 +41,18 @@ pub struct BatchOutput<'a> {
 /// Checks a batch before any row is allocated: output sizes match, every command is finite.
 pub(crate) fn validate(commands: &[[f64; 4]], out: &BatchOutput<'_>) -> Result<(), AllocError> {
     out.check_rows(commands.len())?;
+    check_commands(commands)
+}
+
+/// Checks that every command of a batch is finite, naming the first bad row and component.
+pub fn check_commands(commands: &[[f64; 4]]) -> Result<(), AllocError> {
     for (row, command) in commands.iter().enumerate() {
         check_finite(command, row)?;
     }
     Ok(())
 }
 
-impl BatchOutput<'_> {
+impl<'a> BatchOutput<'a> {
     fn check_rows(&self, expected: usize) -> Result<(), AllocError> {
         let rows = [
             self.omega.len(),
@@ -62,13 +67,43 @@ impl BatchOutput<'_> {
         }
     }
 
+    /// The output rows, one `(omega, omega_sq, achieved, weights, saturated)` slot each.
+    fn into_rows(self) -> impl Iterator<Item = RowSlots<'a>> {
+        self.omega
+            .iter_mut()
+            .zip(self.omega_sq.iter_mut())
+            .zip(self.achieved.iter_mut())
+            .zip(self.weights.iter_mut())
+            .zip(self.saturated.iter_mut())
+            .map(
+                |((((omega, omega_sq), achieved), weights), saturated)| RowSlots {
+                    omega,
+                    omega_sq,
+                    achieved,
+                    weights,
+                    saturated,
+                },
+            )
+    }
+}
+
+/// The output slots of one row of a batch.
+struct RowSlots<'a> {
+    omega: &'a mut [f64; 6],
+    omega_sq: &'a mut [f64; 6],
+    achieved: &'a mut [f64; 4],
+    weights: &'a mut [f64; 3],
+    saturated: &'a mut bool,
+}
+
+impl RowSlots<'_> {
     #[inline(always)]
-    fn write(&mut self, row: usize, r: &Allocation) {
-        self.omega[row] = r.omega;
-        self.omega_sq[row] = r.omega_sq;
-        self.achieved[row] = r.achieved;
-        self.weights[row] = r.weights;
-        self.saturated[row] = r.saturated;
+    fn write(self, r: &Allocation) {
+        *self.omega = r.omega;
+        *self.omega_sq = r.omega_sq;
+        *self.achieved = r.achieved;
+        *self.weights = r.weights;
+        *self.saturated = r.saturated;
     }
 }
 
@@ -99,11 +134,11 @@ pub trait Allocator {
     fn allocate_batch(
         &self,
         commands: &[[f64; 4]],
-        mut out: BatchOutput<'_>,
+        out: BatchOutput<'_>,
     ) -> Result<(), AllocError> {
         validate(commands, &out)?;
-        for (row, command) in commands.iter().enumerate() {
-            out.write(row, &self.allocate_finite(*command));
+        for (command, row) in commands.iter().zip(out.into_rows()) {
+            row.write(&self.allocate_finite(*command));
         }
         Ok(())
     }
@@ -153,34 +188,91 @@ pub(crate) fn allocate_one<K: Kernel>(kernel: &K, command: [f64; 4]) -> Allocati
     }
 }
 
-/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel.
+/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel, on
+/// AVX2 and FMA where the CPU has them (checked at run time, so the same build runs on
+/// every x86-64 CPU).
+#[allow(unsafe_code)]
 pub(crate) fn allocate_rows<K: Kernel>(
     kernel: &K,
     commands: &[[f64; 4]],
-    mut out: BatchOutput<'_>,
+    out: BatchOutput<'_>,
 ) -> Result<(), AllocError> {
     validate(commands, &out)?;
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: `rows_avx2` only needs AVX2 and FMA, which the CPU was just found to have.
+        unsafe { rows_avx2(kernel, commands, out) };
+        return Ok(());
+    }
+    rows(kernel, commands, out);
+    Ok(())
+}
+
+/// [`rows`] compiled for AVX2 and FMA.
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2,fma")]
+fn rows_avx2<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
+    rows(kernel, commands, out);
+}
+
+/// Rows of a batch as lanes: `rows[i][j]` becomes `lanes[j].0[i]`.
+#[inline(always)]
+#[allow(
+    clippy::indexing_slicing,
+    reason = "both indices come from `from_fn` over the arrays' own constant lengths"
+)]
+fn to_lanes<const N: usize>(rows: &[[f64; N]; LANES]) -> [Lanes; N] {
+    core::array::from_fn(|j| Lanes(core::array::from_fn(|i| rows[i][j])))
+}
+
+/// The inverse of [`to_lanes`].
+#[inline(always)]
+#[allow(
+    clippy::indexing_slicing,
+    reason = "both indices come from `from_fn` over the arrays' own constant lengths"
+)]
+fn to_rows<const N: usize>(lanes: &[Lanes; N]) -> [[f64; N]; LANES] {
+    core::array::from_fn(|i| core::array::from_fn(|j| lanes[j].0[i]))
+}
+
+/// The batch driver: sizes already checked by [`validate`].
+#[inline(always)]
+fn rows<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
     let (mixer, bounds) = (kernel.mixer(), kernel.bounds());
     let (groups, rest) = commands.as_chunks::<LANES>();
-    for (g, group) in groups.iter().enumerate() {
-        let v: [Lanes; 4] = core::array::from_fn(|j| Lanes(core::array::from_fn(|i| group[i][j])));
-        let d = kernel.decide(v);
-        let (omega, omega_sq, achieved) = finish(mixer, bounds, d.omega_sq);
-        for i in 0..LANES {
-            let row = g * LANES + i;
-            let lane = |x: &[Lanes; 6]| core::array::from_fn(|j| x[j].0[i]);
-            out.omega[row] = lane(&omega);
-            out.omega_sq[row] = lane(&omega_sq);
-            out.achieved[row] = core::array::from_fn(|j| achieved[j].0[i]);
-            out.weights[row] = core::array::from_fn(|j| d.weights[j].0[i]);
-            let clipped =
-                K::REPORTS_CLIPPING && (0..6).any(|j| omega_sq[j].0[i] != d.omega_sq[j].0[i]);
-            out.saturated[row] = d.reduced.0[i] != 0.0 || clipped;
+    let (omega, omega_rest) = out.omega.as_chunks_mut::<LANES>();
+    let (omega_sq, omega_sq_rest) = out.omega_sq.as_chunks_mut::<LANES>();
+    let (achieved, achieved_rest) = out.achieved.as_chunks_mut::<LANES>();
+    let (weights, weights_rest) = out.weights.as_chunks_mut::<LANES>();
+    let (saturated, saturated_rest) = out.saturated.as_chunks_mut::<LANES>();
+    let slots = omega
+        .iter_mut()
+        .zip(omega_sq.iter_mut())
+        .zip(achieved.iter_mut())
+        .zip(weights.iter_mut())
+        .zip(saturated.iter_mut());
+    for (group, ((((o, osq), ach), w), sat)) in groups.iter().zip(slots) {
+        let d = kernel.decide(to_lanes(group));
+        let (lane_omega, lane_omega_sq, lane_achieved) = finish(mixer, bounds, d.omega_sq);
+        *o = to_rows(&lane_omega);
+        *osq = to_rows(&lane_omega_sq);
+        *ach = to_rows(&lane_achieved);
+        *w = to_rows(&d.weights);
+        let raw = to_rows(&d.omega_sq);
+        for ((s, reduced), (clipped, raw)) in
+            sat.iter_mut().zip(d.reduced.0).zip(osq.iter().zip(raw))
+        {
+            *s = reduced != 0.0 || (K::REPORTS_CLIPPING && *clipped != raw);
         }
     }
-    let start = groups.len() * LANES;
-    for (i, command) in rest.iter().enumerate() {
-        out.write(start + i, &allocate_one(kernel, *command));
+    let rest_out = BatchOutput {
+        omega: omega_rest,
+        omega_sq: omega_sq_rest,
+        achieved: achieved_rest,
+        weights: weights_rest,
+        saturated: saturated_rest,
+    };
+    for (command, row) in rest.iter().zip(rest_out.into_rows()) {
+        row.write(&allocate_one(kernel, *command));
     }
-    Ok(())
 }

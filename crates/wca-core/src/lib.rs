@@ -15,7 +15,13 @@
 //! The crate is `no_std` without the default `std` feature (maths from `libm`), and the
 //! allocation path allocates nothing.
 #![cfg_attr(not(feature = "std"), no_std)]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
 #![warn(missing_docs)]
 // `max(lo).min(hi)` on purpose: unlike `clamp` it maps NaN into range, never out of it.
 #![allow(clippy::manual_clamp)]
@@ -33,7 +39,7 @@ mod vehicle;
 mod wca;
 mod weights;
 
-pub use allocator::{Allocation, Allocator, BatchOutput};
+pub use allocator::{check_commands, Allocation, Allocator, BatchOutput};
 pub use attainable::{reachable, Reachable, ThrustEnvelope};
 pub use cca::Cca;
 pub use error::AllocError;

@@ -1,6 +1,7 @@
 //! The arithmetic the laws are written in: one `f64`, or `LANES` of them at once, so that
 //! a batch runs the same code over several commands in SIMD registers.
 
+use core::hint::select_unpredictable;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A number, or a fixed group of numbers operated on lane by lane.
@@ -31,6 +32,8 @@ pub trait Real:
     fn if_lt(a: Self, b: Self, then: Self, otherwise: Self) -> Self;
 }
 
+// Selects rather than branches: one command costs the same whichever side of a bound it
+// falls on (a flight loop is judged by its worst call), as the lanes of a batch do.
 impl Real for f64 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
@@ -38,19 +41,11 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn min(self, other: Self) -> Self {
-        if self < other {
-            self
-        } else {
-            other
-        }
+        select_unpredictable(self < other, self, other)
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
-        if self > other {
-            self
-        } else {
-            other
-        }
+        select_unpredictable(self > other, self, other)
     }
     #[inline(always)]
     fn abs(self) -> Self {
@@ -66,19 +61,11 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn if_le(a: Self, b: Self, then: Self, otherwise: Self) -> Self {
-        if a <= b {
-            then
-        } else {
-            otherwise
-        }
+        select_unpredictable(a <= b, then, otherwise)
     }
     #[inline(always)]
     fn if_lt(a: Self, b: Self, then: Self, otherwise: Self) -> Self {
-        if a < b {
-            then
-        } else {
-            otherwise
-        }
+        select_unpredictable(a < b, then, otherwise)
     }
 }
 
@@ -95,7 +82,7 @@ macro_rules! lanewise {
             type Output = Self;
             #[inline(always)]
             fn $method(self, other: Self) -> Self {
-                Self(core::array::from_fn(|i| self.0[i] $op other.0[i]))
+                self.zip(other, |a, b| a $op b)
             }
         }
     };
@@ -120,7 +107,26 @@ impl Lanes {
     }
     #[inline(always)]
     fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        Self(core::array::from_fn(|i| f(self.0[i], other.0[i])))
+        let mut out = self.0;
+        for (x, y) in out.iter_mut().zip(other.0) {
+            *x = f(*x, y);
+        }
+        Self(out)
+    }
+    /// Lane-wise `if keep(a, b) { then } else { otherwise }`.
+    #[inline(always)]
+    fn select(
+        a: Self,
+        b: Self,
+        then: Self,
+        otherwise: Self,
+        keep: impl Fn(f64, f64) -> bool,
+    ) -> Self {
+        let mut out = otherwise.0;
+        for (((x, a), b), t) in out.iter_mut().zip(a.0).zip(b.0).zip(then.0) {
+            *x = select_unpredictable(keep(a, b), t, *x);
+        }
+        Self(out)
     }
 }
 
@@ -151,22 +157,10 @@ impl Real for Lanes {
     }
     #[inline(always)]
     fn if_le(a: Self, b: Self, then: Self, otherwise: Self) -> Self {
-        Self(core::array::from_fn(|i| {
-            if a.0[i] <= b.0[i] {
-                then.0[i]
-            } else {
-                otherwise.0[i]
-            }
-        }))
+        Self::select(a, b, then, otherwise, |a, b| a <= b)
     }
     #[inline(always)]
     fn if_lt(a: Self, b: Self, then: Self, otherwise: Self) -> Self {
-        Self(core::array::from_fn(|i| {
-            if a.0[i] < b.0[i] {
-                then.0[i]
-            } else {
-                otherwise.0[i]
-            }
-        }))
+        Self::select(a, b, then, otherwise, |a, b| a < b)
     }
 }
