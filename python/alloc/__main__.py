@@ -3,7 +3,59 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
+import tempfile
+from pathlib import Path
+from typing import NoReturn
+
+
+def _writable_folder(path: str) -> str | None:
+    """Creates the folder `path` if need be and checks a file can be written in it.
+    Returns why not, having removed the folders it created, or None."""
+    folder = Path(path)
+    created = [p for p in (folder, *folder.parents) if not p.exists()]  # deepest first
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as e:
+        for p in created:
+            with contextlib.suppress(OSError):
+                p.rmdir()
+        return f"cannot write to folder {path!r}: {e.strerror or e}"
+    return None
+
+
+def _writable_file(path: str) -> str | None:
+    """Checks `path` can be opened for writing, without changing or leaving a file there.
+    Returns why not, or None."""
+    file = Path(path)
+    existed = file.exists()
+    try:
+        # Append mode: an existing file keeps its content should the run fail later.
+        with open(file, "a", encoding="utf-8"):
+            pass
+    except OSError as e:
+        return f"cannot write {path!r}: {e.strerror or e}"
+    if not existed:
+        file.unlink()
+    return None
+
+
+def _check(args: argparse.Namespace) -> str | None:
+    """What is wrong with the arguments, found before any long work, or None."""
+    if args.command == "table1":
+        if args.samples < 1:
+            return f"--samples must be >= 1, got {args.samples}"
+        if args.seed < 0:
+            return f"--seed must be >= 0, got {args.seed}"
+        if args.json:
+            why = _writable_file(args.json)
+            return f"--json: {why}" if why else None
+        return None
+    why = _writable_folder(args.out)
+    return f"--out: {why}" if why else None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -28,6 +80,15 @@ def main(argv: list[str] | None = None) -> int:
     bench.add_argument("--out", default="out", help="folder for bench.md/json/png (default: out)")
     bench.add_argument("--quick", action="store_true", help="a short run (numbers not meaningful)")
     args = parser.parse_args(argv)
+    command = {"demo": demo, "table1": table, "reproduce": rep, "bench": bench}[args.command]
+
+    def fail(message: str) -> NoReturn:
+        # One line and exit status 2, as argparse does for a bad argument.
+        command.exit(2, f"{command.prog}: error: {' '.join(message.split())}\n")
+
+    problem = _check(args)
+    if problem:
+        fail(problem)
     if args.command == "demo":
         from alloc.demo import run
 
