@@ -114,6 +114,24 @@ def test_out_folder_is_created_for_the_run(monkeypatch, tmp_path):
     assert list((tmp_path / "new" / "folder").iterdir()) == []  # the probe file is gone
 
 
+def test_alloc_error_during_a_command_is_one_line(monkeypatch, capsys):
+    def run(*args):
+        raise alloc.InvalidParameterError("facets must be >= 3,\n got 2")
+
+    monkeypatch.setattr("alloc.table1.run", run)
+    line = _exit_2(capsys, ["table1", "--samples", "3"])
+    assert line.endswith("InvalidParameterError: facets must be >= 3, got 2")
+
+
+def test_other_errors_still_raise(monkeypatch):
+    def run(*args):
+        raise RuntimeError("a bug, not bad input")
+
+    monkeypatch.setattr("alloc.table1.run", run)
+    with pytest.raises(RuntimeError, match="a bug"):
+        main(["table1", "--samples", "3"])
+
+
 def test_exit_status_from_the_shell():
     env = {**os.environ, "PYTHONPATH": str(Path(alloc.__file__).parents[1])}
     done = subprocess.run(

@@ -9,6 +9,8 @@ import tempfile
 from pathlib import Path
 from typing import NoReturn
 
+import alloc
+
 
 def _writable_folder(path: str) -> str | None:
     """Creates the folder `path` if need be and checks a file can be written in it.
@@ -89,22 +91,25 @@ def main(argv: list[str] | None = None) -> int:
     problem = _check(args)
     if problem:
         fail(problem)
-    if args.command == "demo":
-        from alloc.demo import run
+    try:
+        if args.command == "demo":
+            from alloc.demo import run
 
-        run(args.out)
-    elif args.command == "reproduce":
-        from alloc.sim.report import reproduce
+            run(args.out)
+        elif args.command == "reproduce":
+            from alloc.sim.report import reproduce
 
-        reproduce(args.out, args.quick)
-    elif args.command == "bench":
-        from alloc.bench import run as run_bench
+            reproduce(args.out, args.quick)
+        elif args.command == "bench":
+            from alloc.bench import run as run_bench
 
-        run_bench(args.out, args.quick)
-    elif args.command == "table1":
-        from alloc.table1 import run as run_table1
+            run_bench(args.out, args.quick)
+        elif args.command == "table1":
+            from alloc.table1 import run as run_table1
 
-        run_table1(args.samples, args.seed, args.json)
+            run_table1(args.samples, args.seed, args.json)
+    except alloc.AllocError as e:
+        fail(f"{type(e).__name__}: {e}")
     return 0
 
 
