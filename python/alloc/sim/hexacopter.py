@@ -10,6 +10,7 @@ allocator and the vehicle agree exactly unless a motor fails.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,6 +31,7 @@ from alloc.sim.rigid_body import (
 from alloc.sim.wind import Wind
 
 GRAVITY = 9.81
+ROTORS = 6
 
 
 @dataclass(frozen=True)
@@ -54,11 +56,35 @@ YAW_GAINS = {"slow": (1.0, 2.0), "tuned": (3.0, 6.0), "detuned": (8.0, 20.0)}
 
 @dataclass(frozen=True)
 class Failure:
-    """Rotor `rotor` (1-based) drops to effectiveness `effectiveness` at time `time`."""
+    """Rotor `rotor` (1 to 6) drops to effectiveness `effectiveness` (0 to 1) at time
+    `time` (s, >= 0)."""
 
     rotor: int
     time: float
     effectiveness: float = 0.0
+
+    def __post_init__(self) -> None:
+        # Rotors are numbered from 1: rotor 0 would fail rotor 6 through negative indexing.
+        r = self.rotor
+        if isinstance(r, bool) or not isinstance(r, numbers.Integral) or not 1 <= r <= ROTORS:
+            raise alloc.InvalidParameterError(
+                f"Failure rotor must be an integer from 1 to {ROTORS} (rotors are numbered"
+                f" from 1), got {r!r}"
+            )
+        t, e = self.time, self.effectiveness
+        if not (finite_number(t) and t >= 0):
+            raise alloc.InvalidParameterError(
+                f"Failure time must be a finite number of seconds >= 0, got {t!r}"
+            )
+        if not (finite_number(e) and 0 <= e <= 1):
+            raise alloc.InvalidParameterError(
+                f"Failure effectiveness must be a number in [0, 1], got {e!r}"
+            )
+
+
+def finite_number(x: object) -> bool:
+    """A real number (not a bool, whose arithmetic would hide a slip), neither NaN nor ±∞."""
+    return isinstance(x, numbers.Real) and not isinstance(x, bool) and math.isfinite(x)
 
 
 @dataclass
