@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import difflib
 import math
+import numbers
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -10,7 +12,14 @@ from typing import Any
 import numpy as np
 
 import alloc
-from alloc.sim.hexacopter import YAW_GAINS, CascadedController, Failure, Gains, HexacopterPlant
+from alloc.sim.hexacopter import (
+    YAW_GAINS,
+    CascadedController,
+    Failure,
+    Gains,
+    HexacopterPlant,
+    finite_number,
+)
 from alloc.sim.rigid_body import ACT, QUAT, Vec3, quaternion_to_euler, rk4_step, wrap_angle
 from alloc.sim.tilt import TiltPlant, WrenchController
 from alloc.sim.wind import CALM, PAPER_WIND, Gust, Wind
@@ -205,6 +214,11 @@ HEXA_SCENARIOS: dict[str, dict[str, Any]] = {
 TILT_SCENARIOS: dict[str, dict[str, Any]] = {"tilt-pose": {"duration": 10.0}}
 SCENARIOS = (*HEXA_SCENARIOS, *TILT_SCENARIOS)
 FAILURE_TIME = 5.0
+DT = 1e-3
+RECORD_EVERY = 10
+#: The overrides every scenario reads, then those only the hexacopter's read.
+OVERRIDES = ("duration", "dt", "record_every", "vehicle")
+HEXA_OVERRIDES = (*OVERRIDES, "mass", "yaw_gains", "wind", "failures", "yaw_steps")
 
 
 def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResult:
@@ -213,26 +227,84 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
 
     `allocator`: for the hexacopter `"wca"` (default) or `"cca"`, for `tilt-pose`
     `"proposed"` (default), `"relaxed"` or `"pseudo-inverse"`, or any object with an
-    `allocate` method. Overrides: `duration`, `dt` (default 1 ms), `record_every` (default
-    10 steps), and for the hexacopter `mass`, `yaw_gains` (name or `(yaw, yaw_rate)`),
-    `wind`, `failures` (rotor numbers or `Failure` objects), `vehicle`.
+    `allocate` method. Overrides: `duration` (s), `dt` (s, default 1 ms), `record_every`
+    (default 10 steps), `vehicle`, and for the hexacopter `mass` (kg), `yaw_gains` (name or
+    `(yaw, yaw_rate)`), `wind`, `failures` (rotor numbers 1–6, failing at 5 s, or `Failure`
+    objects), `yaw_steps` (bool).
+
+    Raises `alloc.InvalidParameterError` before the run for an unknown scenario, an unknown
+    override name or an override value out of its domain.
     """
-    duration, dt = overrides.get("duration", 1.0), overrides.get("dt", 1e-3)
-    if not (math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= dt):
-        raise alloc.InvalidParameterError(
-            f"need 0 < dt <= duration, got dt={dt}, duration={duration}"
-        )
     if name in HEXA_SCENARIOS:
-        return _hexa(
-            name, "wca" if allocator is None else allocator, {**HEXA_SCENARIOS[name], **overrides}
+        settings, default = HEXA_SCENARIOS[name], "wca"
+    elif name in TILT_SCENARIOS:
+        settings, default = TILT_SCENARIOS[name], "proposed"
+    else:
+        raise alloc.InvalidParameterError(
+            f"unknown scenario {name!r}{_did_you_mean(name, SCENARIOS)}; known: "
+            + ", ".join(SCENARIOS)
         )
-    if name in TILT_SCENARIOS:
-        return _tilt(
-            name,
-            "proposed" if allocator is None else allocator,
-            {**TILT_SCENARIOS[name], **overrides},
+    o = {**settings, **overrides}
+    _check_overrides(name, o, overrides)
+    run = _hexa if name in HEXA_SCENARIOS else _tilt
+    return run(name, default if allocator is None else allocator, o)
+
+
+def _did_you_mean(word: str, known: Sequence[str]) -> str:
+    close = difflib.get_close_matches(word, known, n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _check_overrides(name: str, o: dict[str, Any], overrides: dict[str, Any]) -> None:
+    """Rejects, naming it and its value, an override `run_scenario` does not read or one
+    out of its domain: the one place the settings `o` of a run are checked."""
+    accepted = HEXA_OVERRIDES if name in HEXA_SCENARIOS else OVERRIDES
+    for key in overrides:
+        if key not in accepted:
+            raise alloc.InvalidParameterError(
+                f"unknown override {key!r} for scenario {name!r}{_did_you_mean(key, accepted)};"
+                f" accepted: {', '.join(accepted)}"
+            )
+
+    def bad(key: str, domain: str) -> alloc.InvalidParameterError:
+        return alloc.InvalidParameterError(f"{key} must be {domain}, got {o[key]!r}")
+
+    dt, duration = o.get("dt", DT), o["duration"]
+    if not (finite_number(dt) and finite_number(duration) and 0 < dt <= duration):
+        raise alloc.InvalidParameterError(
+            f"need 0 < dt <= duration, both finite (s), got dt={dt!r}, duration={duration!r}"
         )
-    raise alloc.InvalidParameterError(f"unknown scenario {name!r}; known: {', '.join(SCENARIOS)}")
+    every = o.get("record_every", RECORD_EVERY)
+    if isinstance(every, bool) or not isinstance(every, numbers.Integral) or every < 1:
+        raise bad("record_every", "an integer >= 1 (steps between recorded rows)")
+    vehicle_type = alloc.Hexacopter if name in HEXA_SCENARIOS else alloc.TiltRotorVehicle
+    if o.get("vehicle") is not None and not isinstance(o["vehicle"], vehicle_type):
+        raise bad("vehicle", f"an alloc.{vehicle_type.__name__} or None")
+    if name not in HEXA_SCENARIOS:
+        return
+    if "mass" in o and not (finite_number(o["mass"]) and o["mass"] > 0):
+        raise bad("mass", "a finite number > 0 (kg)")
+    gains = o.get("yaw_gains")
+    if isinstance(gains, str):
+        if gains not in YAW_GAINS:
+            raise bad(
+                "yaw_gains",
+                f"one of {', '.join(map(repr, YAW_GAINS))}{_did_you_mean(gains, list(YAW_GAINS))}"
+                " or a pair (yaw, yaw_rate)",
+            )
+    elif gains is not None and not (
+        isinstance(gains, (Sequence, np.ndarray))
+        and len(gains) == 2
+        and all(finite_number(g) and g >= 0 for g in gains)
+    ):
+        raise bad("yaw_gains", "a name or a pair (yaw, yaw_rate) of finite gains >= 0")
+    if "wind" in o and not callable(getattr(o["wind"], "at", None)):
+        raise bad("wind", "a Wind (anything whose .at(t) is the air velocity, m/s)")
+    # Each rotor number and Failure is checked by Failure itself.
+    if not isinstance(o.get("failures", ()), (Sequence, np.ndarray)):
+        raise bad("failures", "a tuple of rotor numbers (1 to 6) or Failure objects")
+    if "yaw_steps" in o and not isinstance(o["yaw_steps"], bool):
+        raise bad("yaw_steps", "True or False")
 
 
 def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
@@ -241,8 +313,7 @@ def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
     yaw_gains = o.get("yaw_gains", "tuned")
     yaw, yaw_rate = YAW_GAINS[yaw_gains] if isinstance(yaw_gains, str) else yaw_gains
     failures = tuple(
-        f if isinstance(f, Failure) else Failure(int(f), FAILURE_TIME)
-        for f in o.get("failures", ())
+        f if isinstance(f, Failure) else Failure(f, FAILURE_TIME) for f in o.get("failures", ())
     )
     mass = o.get("mass", 2.8)
     plant = HexacopterPlant(hexa, mass=mass, wind=o.get("wind", CALM), failures=failures)
@@ -261,8 +332,8 @@ def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
         lambda t: start,
         lambda t: (0.0, 0.0, yaw_steps(t) if steps else 0.0),
         o["duration"],
-        o.get("dt", 1e-3),
-        o.get("record_every", 10),
+        o.get("dt", DT),
+        o.get("record_every", RECORD_EVERY),
         upward_z=False,
         tilt=False,
     )
@@ -285,8 +356,8 @@ def _tilt(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
         lambda t: target,
         lambda t: attitude,
         o["duration"],
-        o.get("dt", 1e-3),
-        o.get("record_every", 10),
+        o.get("dt", DT),
+        o.get("record_every", RECORD_EVERY),
         upward_z=True,
         tilt=True,
     )
