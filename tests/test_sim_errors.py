@@ -2,6 +2,7 @@
 
 import math
 import re
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -158,3 +159,143 @@ def test_valid_overrides_still_run():
         vehicle=None,
     )
     assert len(r.time) == 5 and not r.metrics["crashed"]
+
+
+HEXA_FIELDS = ("omega", "achieved", "saturated")
+TILT_FIELDS = ("omega", "tilt", "achieved", "status", "violations")
+
+
+class Tampered:
+    """A real allocator whose results, copied into a namespace, `change` edits: on call
+    `at` only, or on every call if `at` is None."""
+
+    def __init__(self, inner, fields, change=None, at=0):
+        self.inner, self.fields, self.change, self.at = inner, fields, change, at
+        self.calls = 0
+
+    def allocate(self, u):
+        r = self.inner.allocate(u)
+        out = SimpleNamespace(**{name: getattr(r, name) for name in self.fields})
+        if self.change and self.at in (None, self.calls):
+            self.change(out)
+        self.calls += 1
+        return out
+
+
+def _hexa(change=None, at=0):
+    hexa = alloc.Hexacopter.ducard_hua_2023()
+    return Tampered(alloc.WCA(hexa, yaw_reserve=sim.wca_yaw_reserve(hexa)), HEXA_FIELDS, change, at)
+
+
+def _tilt(change=None, at=0):
+    vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    return Tampered(alloc.TiltAllocator(vehicle), TILT_FIELDS, change, at)
+
+
+def _set(**values):
+    def change(r):
+        for name, value in values.items():
+            setattr(r, name, value)
+
+    return change
+
+
+def _drop(name):
+    return lambda r: delattr(r, name)
+
+
+OMEGA_MAX = alloc.Hexacopter.ducard_hua_2023().omega_max
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (_set(omega=np.full(6, math.nan)), r"omega holds NaN or infinities"),
+        (_set(omega=np.array([500.0] * 5 + [math.inf])), r"omega holds NaN or infinities"),
+        (_set(omega=np.zeros(6)), r"omega .* rad/s leaves the speed limits"),
+        (_set(omega=np.full(6, 2 * OMEGA_MAX)), r"omega .* rad/s leaves the speed limits"),
+        (_set(omega=np.full(5, 500.0)), r"omega has shape \(5,\), expected \(6,\)"),
+        (_set(omega=np.full((1, 6), 500.0)), r"omega has shape \(1, 6\), expected \(6,\)"),
+        (_set(omega=["fast"] * 6), r"omega is not numeric"),
+        (_set(achieved=np.zeros(6)), r"achieved has shape \(6,\), expected \(4,\)"),
+        (_set(achieved=np.full(4, math.nan)), r"achieved holds NaN"),
+        (_set(saturated="no"), r"saturated must be a bool, got 'no'"),
+        (_drop("omega"), r"its result SimpleNamespace has no 'omega'"),
+        (_drop("saturated"), r"has no 'saturated'"),
+    ],
+)
+def test_hexa_allocator_first_result(change, match):
+    allocator = _hexa(change)
+    with pytest.raises(alloc.InvalidParameterError, match=match) as info:
+        sim.run_scenario("wind", allocator, **SHORT)
+    assert allocator.calls == 1  # refused before the run went on
+    assert "allocator 'Tampered'" in str(info.value)
+    assert "allocate(u) must return an object with omega (6 rotor speeds, rad/s" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (_set(tilt=np.full(6, math.nan)), r"tilt holds NaN or infinities"),
+        (_set(tilt=np.full(6, 2.0)), r"tilt .* rad leaves \[-tilt_max, tilt_max\]"),
+        (_set(omega=np.full(6, 1e4)), r"omega .* leaves the speed limits"),
+        (_set(omega=np.full(4, 300.0)), r"omega has shape \(4,\), expected \(6,\)"),
+        (_set(achieved=np.zeros(4)), r"achieved has shape \(4,\), expected \(6,\)"),
+        (_set(status=None), r"status must be a str, got None"),
+        (_set(violations=-1), r"violations must be an int >= 0, got -1"),
+        (_set(violations=0.5), r"violations must be an int >= 0, got 0.5"),
+        (_drop("tilt"), r"has no 'tilt'"),
+    ],
+)
+def test_tilt_allocator_first_result(change, match):
+    allocator = _tilt(change)
+    with pytest.raises(alloc.InvalidParameterError, match=match) as info:
+        sim.run_scenario("tilt-pose", allocator, **SHORT)
+    assert allocator.calls == 1
+    assert "tilt (n angles, rad, finite, within [-tilt_max, tilt_max])" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("make", "change", "scenario"),
+    [
+        (_hexa, _set(omega=np.full(6, math.nan)), "wind"),
+        (_hexa, _set(omega=np.array([500.0] * 5 + [-math.inf])), "failure-1"),
+        (_tilt, _set(tilt=np.full(6, math.nan)), "tilt-pose"),
+    ],
+)
+def test_non_finite_later_result_names_the_step(make, change, scenario):
+    allocator = make(change, at=3)
+    with pytest.raises(
+        alloc.InvalidParameterError, match=r"NaN or infinities at step 3 \(t = 0\.003 s\)"
+    ):
+        sim.run_scenario(scenario, allocator, **SHORT)
+    assert allocator.calls == 4  # nothing integrated after it
+
+
+def test_wrong_count_later_names_the_step():
+    allocator = _hexa(_set(omega=np.full(7, 500.0)), at=2)
+    with pytest.raises(alloc.InvalidParameterError, match=r"wrong count of values at step 2"):
+        sim.run_scenario("wind", allocator, **SHORT)
+
+
+@pytest.mark.parametrize("scenario", ["wind", "tilt-pose"])
+def test_allocator_without_allocate(no_run, scenario):
+    for thing in (object(), alloc.Hexacopter.ducard_hua_2023(), 3):
+        _refused(
+            r"allocator must be a name or an object with an allocate method",
+            scenario,
+            allocator=thing,
+        )
+
+
+def test_a_faithful_custom_allocator_flies_the_same():
+    wca = sim.run_scenario("yaw-tuned", "wca", duration=0.2)
+    as_lists = _hexa(lambda r: setattr(r, "omega", r.omega.tolist()), at=None)
+    mine = sim.run_scenario("yaw-tuned", as_lists, duration=0.2)
+    assert mine.allocator == "Tampered"
+    np.testing.assert_array_equal(wca.position, mine.position)
+    np.testing.assert_array_equal(wca.rotor_speed, mine.rotor_speed)
+    proposed = sim.run_scenario("tilt-pose", duration=0.05)
+    np.testing.assert_array_equal(
+        proposed.position, sim.run_scenario("tilt-pose", _tilt(), duration=0.05).position
+    )

@@ -1,4 +1,24 @@
-"""Named flight scenarios of both papers, run through any allocator's public `allocate`."""
+"""Named flight scenarios of both papers, run through any allocator's public `allocate`.
+
+An allocator object passed to `run_scenario` is called once per time step as
+`allocate(u)`, `u` a list of floats: `[T, L, M, N]` (N, N·m, body FRD) on the planar
+hexacopter, `[fx, fy, fz, tx, ty, tz]` (N, N·m, body axes) on the vectoring-rotor vehicle.
+What it returns must have, like `alloc.Allocation` and `alloc.TiltAllocation`:
+
+- `omega`: the rotor speeds, rad/s, array-like of shape `(n,)` (`n = 6` on the
+  hexacopter), finite and within each rotor's `[omega_min, omega_max]`;
+- `achieved`: the wrench they produce, shape `(4,)` on the hexacopter, `(6,)` on the
+  vectoring-rotor vehicle, finite;
+- hexacopter: `saturated`, a bool (whether the command was reduced);
+- vectoring rotors: `tilt`, the tilt angles, rad, shape `(n,)`, finite and within
+  `[-tilt_max, tilt_max]`; `status`, a str (`"solved"` unless the command was reduced);
+  `violations`, an int >= 0 (bounds broken before any final clip).
+
+The first result is checked against all of this before the run goes on, every later one
+for the shape and finiteness of what is integrated (`omega`, `tilt`): a broken allocator
+raises `alloc.InvalidParameterError` naming what is wrong (and the time step), rather than
+flying NaN.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +27,7 @@ import math
 import numbers
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -54,9 +74,17 @@ def wca_yaw_reserve(hexa: alloc.Hexacopter, fraction: float = YAW_RESERVE_FRACTI
     return hexa.kappa / hexa.mu * fraction * hexa.thrust_max
 
 
+def _allocator_object(obj: Any) -> tuple[str, Any]:
+    if not callable(getattr(obj, "allocate", None)):
+        raise alloc.InvalidParameterError(
+            f"allocator must be a name or an object with an allocate method, got {obj!r}"
+        )
+    return type(obj).__name__, obj
+
+
 def _hexa_allocator(name: Any, hexa: alloc.Hexacopter) -> tuple[str, Any]:
     if not isinstance(name, str):
-        return type(name).__name__, name
+        return _allocator_object(name)
     if name == "wca":
         return name, alloc.WCA(hexa, yaw_reserve=wca_yaw_reserve(hexa))
     if name == "cca":
@@ -68,7 +96,7 @@ def _hexa_allocator(name: Any, hexa: alloc.Hexacopter) -> tuple[str, Any]:
 
 def _tilt_allocator(name: Any, vehicle: alloc.TiltRotorVehicle) -> tuple[str, Any]:
     if not isinstance(name, str):
-        return type(name).__name__, name
+        return _allocator_object(name)
     makers: dict[str, Callable[[], Any]] = {
         "proposed": lambda: alloc.TiltAllocator(vehicle),
         "relaxed": lambda: alloc.TiltRelaxed(vehicle),
@@ -116,6 +144,74 @@ def _metrics(res: SimResult) -> dict[str, Any]:
     }
 
 
+#: What `allocate` must return (the module docstring has the details), for error messages.
+HEXA_RESULT = (
+    "allocate(u) must return an object with omega (6 rotor speeds, rad/s, finite, within"
+    " [omega_min, omega_max]), achieved (the wrench [T, L, M, N], 4 finite values) and"
+    " saturated (a bool)"
+)
+TILT_RESULT = (
+    "allocate(u) must return an object with omega (n rotor speeds, rad/s, finite, within"
+    " [omega_min, omega_max]), tilt (n angles, rad, finite, within [-tilt_max, tilt_max]),"
+    " achieved (the wrench [fx, fy, fz, tx, ty, tz], 6 finite values), status (a str) and"
+    " violations (an int >= 0)"
+)
+#: Room for the round-off of a clip, relative to the limit.
+LIMIT_TOLERANCE = 1e-9
+
+
+def _refuse_result(label: str, tilt: bool, problem: str) -> NoReturn:
+    raise alloc.InvalidParameterError(
+        f"allocator {label!r}: {problem}; {TILT_RESULT if tilt else HEXA_RESULT}"
+    )
+
+
+def _check_first_result(r: Any, label: str, plant: Any, tilt: bool) -> None:
+    """The whole contract of the module docstring, on the allocator's first result."""
+
+    def attribute(name: str) -> Any:
+        if not hasattr(r, name):
+            _refuse_result(label, tilt, f"its result {type(r).__name__} has no {name!r}")
+        return getattr(r, name)
+
+    def values(name: str, size: int) -> np.ndarray:
+        value = attribute(name)
+        try:
+            a = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            _refuse_result(label, tilt, f"{name} is not numeric, got {value!r}")
+        if a.shape != (size,):
+            _refuse_result(label, tilt, f"{name} has shape {a.shape}, expected ({size},)")
+        if not np.isfinite(a).all():
+            _refuse_result(label, tilt, f"{name} holds NaN or infinities: {a}")
+        return a
+
+    if tilt:
+        lo = np.array([rotor.omega_min for rotor in plant.rotors])
+        hi = np.array([rotor.omega_max for rotor in plant.rotors])
+    else:
+        lo, hi = np.full(6, plant.hexa.omega_min), np.full(6, plant.hexa.omega_max)
+    omega = values("omega", len(hi))
+    if np.any(omega < lo * (1 - LIMIT_TOLERANCE)) or np.any(omega > hi * (1 + LIMIT_TOLERANCE)):
+        _refuse_result(
+            label, tilt, f"omega {omega} rad/s leaves the speed limits [{lo.min()}, {hi.max()}]"
+        )
+    values("achieved", 6 if tilt else 4)
+    if not tilt:
+        if not isinstance(attribute("saturated"), (bool, np.bool_)):
+            _refuse_result(label, tilt, f"saturated must be a bool, got {r.saturated!r}")
+        return
+    tilt_max = np.array([rotor.tilt_max for rotor in plant.rotors])
+    angles = values("tilt", len(tilt_max))
+    if np.any(np.abs(angles) > tilt_max * (1 + LIMIT_TOLERANCE)):
+        _refuse_result(label, tilt, f"tilt {angles} rad leaves [-tilt_max, tilt_max]")
+    if not isinstance(attribute("status"), str):
+        _refuse_result(label, tilt, f"status must be a str, got {r.status!r}")
+    count = attribute("violations")
+    if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 0:
+        _refuse_result(label, tilt, f"violations must be an int >= 0, got {count!r}")
+
+
 def _run(
     scenario: str,
     allocator_name: str,
@@ -142,13 +238,25 @@ def _run(
         p_ref, att_ref = position_ref(t), attitude_ref(t)
         u = controller(state, p_ref, att_ref if tilt else att_ref[2], dt)
         r = allocator.allocate(u)
+        if k == 0:
+            _check_first_result(r, allocator_name, plant, tilt)
+        omega = np.asarray(r.omega, dtype=float).reshape(-1).tolist()
+        angles = np.asarray(r.tilt, dtype=float).reshape(-1).tolist() if tilt else []
+        # Cheap enough for every step: a run must never integrate NaN.
+        if len(omega) != n or len(angles) != (n if tilt else 0):
+            _refuse_result(allocator_name, tilt, f"wrong count of values at step {k} (t = {t:g} s)")
+        if not all(map(math.isfinite, omega + angles)):
+            what = f"omega {omega}" + (f", tilt {angles}" if tilt else "")
+            _refuse_result(
+                allocator_name, tilt, f"NaN or infinities at step {k} (t = {t:g} s): {what}"
+            )
         if tilt:
-            plant.omega_command = r.omega.tolist()
-            plant.tilt_command = r.tilt.tolist()
+            plant.omega_command = omega
+            plant.tilt_command = angles
             violations += r.violations
             saturated += r.status != "solved"
         else:
-            plant.command = r.omega.tolist()
+            plant.command = omega
             saturated += bool(r.saturated)
         if k % record_every == 0:
             euler = quaternion_to_euler(state[QUAT : QUAT + 4])
@@ -159,7 +267,7 @@ def _run(
             rows["er"].append(att_ref)
             rows["w"].append(state[ACT : ACT + n])
             rows["u"].append(list(u))
-            rows["a"].append(r.achieved.tolist())
+            rows["a"].append(np.asarray(r.achieved, dtype=float).tolist())
             if tilt:
                 rows["tilt"].append(state[ACT + n : ACT + 2 * n])
             reason = _crash(state[0:3], state[3:6], euler, 0.0, upward_z)
@@ -227,13 +335,18 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
 
     `allocator`: for the hexacopter `"wca"` (default) or `"cca"`, for `tilt-pose`
     `"proposed"` (default), `"relaxed"` or `"pseudo-inverse"`, or any object with an
-    `allocate` method. Overrides: `duration` (s), `dt` (s, default 1 ms), `record_every`
-    (default 10 steps), `vehicle`, and for the hexacopter `mass` (kg), `yaw_gains` (name or
-    `(yaw, yaw_rate)`), `wind`, `failures` (rotor numbers 1–6, failing at 5 s, or `Failure`
-    objects), `yaw_steps` (bool).
+    `allocate` method returning what the module docstring says: `omega` (rad/s, within the
+    speed limits) and `achieved`, then `saturated` on the hexacopter, or `tilt`, `status`
+    and `violations` on the vectoring-rotor vehicle.
+
+    Overrides: `duration` (s), `dt` (s, default 1 ms), `record_every` (default 10 steps),
+    `vehicle`, and for the hexacopter `mass` (kg), `yaw_gains` (name or `(yaw, yaw_rate)`),
+    `wind`, `failures` (rotor numbers 1–6, failing at 5 s, or `Failure` objects),
+    `yaw_steps` (bool).
 
     Raises `alloc.InvalidParameterError` before the run for an unknown scenario, an unknown
-    override name or an override value out of its domain.
+    override name, an override value out of its domain or a first allocation breaking that
+    contract, and during the run for an allocation holding NaN or infinities.
     """
     if name in HEXA_SCENARIOS:
         settings, default = HEXA_SCENARIOS[name], "wca"
