@@ -106,6 +106,20 @@ def test_read_only_out_folder_found_first(monkeypatch, capsys, tmp_path):
         read_only.chmod(0o700)
 
 
+def test_folders_made_for_a_failed_probe_are_removed(monkeypatch, capsys, tmp_path):
+    """A folder that can be made but not written in (as for root nothing is read-only, the
+    write is refused here by hand): the folders made for it go again."""
+    _refuse_work(monkeypatch)
+
+    def refused(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr("tempfile.TemporaryFile", refused)
+    line = _exit_2(capsys, ["bench", "--out", str(tmp_path / "new" / "deeper")])
+    assert line.endswith("Permission denied")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_out_folder_is_created_for_the_run(monkeypatch, tmp_path):
     seen = []
     monkeypatch.setattr("alloc.demo.run", lambda out: seen.append(Path(out).is_dir()))
