@@ -78,7 +78,11 @@ def test_table1_json_probe_keeps_an_existing_file(monkeypatch, tmp_path):
     fresh = tmp_path / "new.json"
     assert main(["table1", "--samples", "3", "--seed", "7", "--json", str(fresh)]) == 0
     assert not fresh.exists()  # the probe leaves nothing; writing it is the run's job
-    assert seen == [(3, 0, str(existing)), (3, 7, str(fresh))]
+    link = tmp_path / "link.json"
+    link.symlink_to(tmp_path / "target.json")
+    assert main(["table1", "--samples", "3", "--json", str(link)]) == 0
+    assert link.is_symlink()  # the user's link is kept
+    assert seen == [(3, 0, str(existing)), (3, 7, str(fresh)), (3, 0, str(link))]
 
 
 @pytest.mark.parametrize("command", ["demo", "reproduce", "bench"])

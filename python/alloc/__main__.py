@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 import sys
 import tempfile
 from pathlib import Path
@@ -33,7 +34,7 @@ def _writable_file(path: str) -> str | None:
     """Checks `path` can be opened for writing, without changing or leaving a file there.
     Returns why not, or None."""
     file = Path(path)
-    existed = file.exists()
+    existed = os.path.lexists(file)  # a dangling link too: never unlink what was there
     try:
         # Append mode: an existing file keeps its content should the run fail later.
         with open(file, "a", encoding="utf-8"):
