@@ -15,7 +15,7 @@ What it returns must have, like `alloc.Allocation` and `alloc.TiltAllocation`:
   `violations`, an int >= 0 (bounds broken before any final clip).
 
 The first result is checked against all of this before the run goes on, every later one
-for the shape and finiteness of what is integrated (`omega`, `tilt`): a broken allocator
+for the count and finiteness of what is integrated (`omega`, `tilt`): a broken allocator
 raises `alloc.InvalidParameterError` naming what is wrong (and the time step), rather than
 flying NaN.
 """
