@@ -91,6 +91,7 @@ def test_unwritable_out_found_first(monkeypatch, capsys, tmp_path, command):
     out = _not_a_folder(tmp_path)
     line = _exit_2(capsys, [command, "--out", str(out / "deeper")])
     assert "--out" in line and str(out / "deeper") in line
+    assert _exit_2(capsys, [command, "--out", str(out.parent)]).endswith("is a file, not a folder")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file"]
 
 

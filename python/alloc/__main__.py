@@ -17,6 +17,8 @@ def _writable_folder(path: str) -> str | None:
     """Creates the folder `path` if need be and checks a file can be written in it.
     Returns why not, having removed the folders it created, or None."""
     folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        return f"{path!r} is a file, not a folder"
     created = [p for p in (folder, *folder.parents) if not p.exists()]  # deepest first
     try:
         folder.mkdir(parents=True, exist_ok=True)
