@@ -3,10 +3,15 @@ use core::fmt;
 /// Everything that can go wrong, as values: the crate never panics on bad input.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TiltError {
-    /// A vehicle, rotor or allocator parameter is out of its domain.
+    /// A vehicle, rotor or allocator parameter, or a quantity derived from them, is out of
+    /// its domain.
     InvalidParameter {
-        /// The parameter's name (with the rotor's index where it is per rotor).
+        /// The parameter's or derived quantity's name (with the rotor's index where it is
+        /// per rotor).
         name: String,
+        /// The offending value: `{:?}` of a number, or a short description of a vector or
+        /// matrix.
+        value: String,
         /// What it must satisfy.
         requirement: &'static str,
     },
@@ -28,9 +33,24 @@ pub enum TiltError {
 }
 
 impl TiltError {
-    pub(crate) fn invalid(name: impl Into<String>, requirement: &'static str) -> Self {
+    /// A parameter whose value prints with `{:?}` (numbers).
+    pub(crate) fn invalid(
+        name: impl Into<String>,
+        value: impl fmt::Debug,
+        requirement: &'static str,
+    ) -> Self {
+        Self::described(name, format!("{value:?}"), requirement)
+    }
+
+    /// A parameter whose value is described in words (vectors, matrices).
+    pub(crate) fn described(
+        name: impl Into<String>,
+        value: impl Into<String>,
+        requirement: &'static str,
+    ) -> Self {
         Self::InvalidParameter {
             name: name.into(),
+            value: value.into(),
             requirement,
         }
     }
@@ -39,9 +59,11 @@ impl TiltError {
 impl fmt::Display for TiltError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::InvalidParameter { name, requirement } => {
-                write!(f, "invalid parameter {name}: must be {requirement}")
-            }
+            Self::InvalidParameter {
+                name,
+                value,
+                requirement,
+            } => write!(f, "invalid parameter {name} = {value}: must be {requirement}"),
             Self::RankDeficient { rank } => write!(
                 f,
                 "the effectiveness matrix has rank {rank}, not 6: the rotor layout is not fully actuated"

@@ -5,6 +5,10 @@ use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
 use crate::error::TiltError;
 use crate::sets::ThrustSet;
 
+/// Most chords of a polytope set: far more than any accuracy needs, and it bounds the
+/// program's size.
+const MAX_FACETS: usize = 1024;
+
 /// Everything an allocator can be told; `TiltSettings::default()` is the paper's set-up with
 /// the exact cone.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,40 +90,75 @@ impl TiltSettings {
             .collect()
     }
 
-    /// Checks every value against a vehicle of `n` rotors.
+    /// Checks every value against a vehicle of `n` rotors; each error names the value.
     pub fn validate(&self, n: usize) -> Result<(), TiltError> {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if let ThrustSet::Polytope { facets } = self.thrust_set {
-            if !(1..=1024).contains(&facets) {
-                return Err(TiltError::invalid("facets", "an integer in [1, 1024]"));
+            if !(1..=MAX_FACETS).contains(&facets) {
+                return Err(TiltError::invalid(
+                    "facets",
+                    facets,
+                    "an integer in [1, 1024]",
+                ));
             }
         }
         if !(self.rotor_weights.is_empty() || self.rotor_weights.len() == n) {
-            return Err(TiltError::invalid("rotor_weights", "one weight per rotor"));
+            return Err(TiltError::described(
+                "rotor_weights",
+                format!("{} weights for {n} rotors", self.rotor_weights.len()),
+                "one weight per rotor, or none",
+            ));
         }
-        if !self.rotor_weights.iter().all(|&w| positive(w)) {
-            return Err(TiltError::invalid("rotor_weights", "finite and > 0"));
+        if let Some((i, &w)) = self
+            .rotor_weights
+            .iter()
+            .enumerate()
+            .find(|(_, &w)| !positive(w))
+        {
+            return Err(TiltError::invalid(
+                format!("rotor_weights[{i}]"),
+                w,
+                "finite and > 0",
+            ));
         }
         if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
-            return Err(TiltError::invalid("smoothing", "finite and >= 0"));
-        }
-        if !self.wrench_weights.iter().all(|&w| positive(w)) {
             return Err(TiltError::invalid(
-                "wrench_weights",
-                "six finite values > 0",
+                "smoothing",
+                self.smoothing,
+                "finite and >= 0",
+            ));
+        }
+        if let Some((k, &w)) = self
+            .wrench_weights
+            .iter()
+            .enumerate()
+            .find(|(_, &w)| !positive(w))
+        {
+            return Err(TiltError::invalid(
+                format!("wrench_weights[{k}]"),
+                w,
+                "finite and > 0",
             ));
         }
         if !positive(self.regularization) {
-            return Err(TiltError::invalid("regularization", "finite and > 0"));
+            return Err(TiltError::invalid(
+                "regularization",
+                self.regularization,
+                "finite and > 0",
+            ));
         }
         if self.max_iter == 0 {
-            return Err(TiltError::invalid("max_iter", ">= 1"));
+            return Err(TiltError::invalid("max_iter", self.max_iter, ">= 1"));
         }
         if !(positive(self.tolerance) && self.tolerance < 1.0) {
-            return Err(TiltError::invalid("tolerance", "in (0, 1)"));
+            return Err(TiltError::invalid("tolerance", self.tolerance, "in (0, 1)"));
         }
         if self.time_limit.is_nan() || self.time_limit <= 0.0 {
-            return Err(TiltError::invalid("time_limit", "> 0 (inf for none)"));
+            return Err(TiltError::invalid(
+                "time_limit",
+                self.time_limit,
+                "> 0 (inf for none)",
+            ));
         }
         Ok(())
     }

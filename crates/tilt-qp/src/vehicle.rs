@@ -58,37 +58,53 @@ impl Rotor {
     fn validate(&self, i: usize) -> Result<(), TiltError> {
         let name = |p: &str| format!("rotors[{i}].{p}");
         if !self.position.iter().all(|x| x.is_finite()) {
-            return Err(TiltError::invalid(name("position"), "finite"));
+            return Err(TiltError::invalid(
+                name("position"),
+                self.position,
+                "finite",
+            ));
         }
         let d = Matrix3::from_fn(|r, c| self.orientation[r][c]);
-        let orthonormal =
-            (d * d.transpose() - Matrix3::identity()).abs().max() < 1e-9 && d.determinant() > 0.0;
-        if !orthonormal {
-            return Err(TiltError::invalid(
+        let (error, det) = (
+            (d * d.transpose() - Matrix3::identity()).abs().max(),
+            d.determinant(),
+        );
+        if !(error < 1e-9 && det > 0.0) {
+            return Err(TiltError::described(
                 name("orientation"),
+                format!("a matrix with |D Dᵀ − I| = {error:?}, det {det:?}"),
                 "a rotation matrix (orthonormal, det +1)",
             ));
         }
         if self.spin != 1.0 && self.spin != -1.0 {
-            return Err(TiltError::invalid(name("spin"), "+1 or -1"));
+            return Err(TiltError::invalid(name("spin"), self.spin, "+1 or -1"));
         }
         if !(self.kf.is_finite() && self.kf > 0.0) {
-            return Err(TiltError::invalid(name("kf"), "finite and > 0"));
+            return Err(TiltError::invalid(name("kf"), self.kf, "finite and > 0"));
         }
         if !(self.kt.is_finite() && self.kt >= 0.0) {
-            return Err(TiltError::invalid(name("kt"), "finite and >= 0"));
+            return Err(TiltError::invalid(name("kt"), self.kt, "finite and >= 0"));
         }
         if !(self.omega_min.is_finite() && self.omega_min >= 0.0) {
-            return Err(TiltError::invalid(name("omega_min"), "finite and >= 0"));
+            return Err(TiltError::invalid(
+                name("omega_min"),
+                self.omega_min,
+                "finite and >= 0",
+            ));
         }
         if !(self.omega_max.is_finite() && self.omega_max > self.omega_min) {
             return Err(TiltError::invalid(
                 name("omega_max"),
+                self.omega_max,
                 "finite and > omega_min",
             ));
         }
         if !(self.tilt_max >= 0.0 && self.tilt_max < core::f64::consts::FRAC_PI_2) {
-            return Err(TiltError::invalid(name("tilt_max"), "in [0, pi/2)"));
+            return Err(TiltError::invalid(
+                name("tilt_max"),
+                self.tilt_max,
+                "in [0, pi/2)",
+            ));
         }
         Ok(())
     }
@@ -109,7 +125,11 @@ impl TiltRotorVehicle {
     /// Validates every rotor and checks that `Γ` has rank 6.
     pub fn new(rotors: Vec<Rotor>) -> Result<Self, TiltError> {
         if rotors.len() < 2 {
-            return Err(TiltError::invalid("rotors", "at least 2 rotors"));
+            return Err(TiltError::described(
+                "rotors",
+                format!("{} rotors", rotors.len()),
+                "at least 2 rotors",
+            ));
         }
         for (i, rotor) in rotors.iter().enumerate() {
             rotor.validate(i)?;
@@ -148,7 +168,7 @@ impl TiltRotorVehicle {
         tilt_max: f64,
     ) -> Result<Self, TiltError> {
         if !(arm.is_finite() && arm > 0.0) {
-            return Err(TiltError::invalid("arm", "finite and > 0"));
+            return Err(TiltError::invalid("arm", arm, "finite and > 0"));
         }
         let rotors = (0..n)
             .map(|i| {
