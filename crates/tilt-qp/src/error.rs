@@ -27,8 +27,14 @@ pub enum TiltError {
         /// Component within the row.
         component: usize,
     },
-    /// Clarabel refused the problem at set-up (a bug if it ever happens: the data is built
-    /// here and checked).
+    /// The SVD of `Γ` did not converge within its iteration limit (only a pathologically
+    /// scaled layout could cause it).
+    SvdNotConverged {
+        /// The limit reached.
+        iterations: usize,
+    },
+    /// Clarabel, or the pseudo-inverse, refused its data at set-up (a bug if it ever happens:
+    /// the data is built here and checked).
     Setup(String),
 }
 
@@ -71,6 +77,10 @@ impl fmt::Display for TiltError {
             Self::NonFiniteInput { row, component } => {
                 write!(f, "command row {row}, component {component} is not finite (NaN or inf)")
             }
+            Self::SvdNotConverged { iterations } => write!(
+                f,
+                "the SVD of the effectiveness matrix did not converge within {iterations} iterations"
+            ),
             Self::Setup(msg) => write!(f, "solver set-up failed: {msg}"),
         }
     }

@@ -29,4 +29,4 @@ pub use allocator::{
 pub use error::TiltError;
 pub use sets::{ThrustSet, BOUND_TOLERANCE};
 pub use settings::TiltSettings;
-pub use vehicle::{Rotor, TiltRotorVehicle};
+pub use vehicle::{Rotor, TiltRotorVehicle, MAX_ROTORS};

@@ -7,7 +7,7 @@ use tilt_qp::{
 };
 
 fn paper() -> TiltRotorVehicle {
-    TiltRotorVehicle::nery_bezerra_santos()
+    TiltRotorVehicle::nery_bezerra_santos().unwrap()
 }
 
 /// A thrust vector inside every rotor's convex set `C_i` with `facets` chords (`usize::MAX`

@@ -3,7 +3,7 @@
 use tilt_qp::{ThrustSet, TiltAllocator, TiltError, TiltRotorVehicle, TiltSettings};
 
 fn paper() -> TiltRotorVehicle {
-    TiltRotorVehicle::nery_bezerra_santos()
+    TiltRotorVehicle::nery_bezerra_santos().unwrap()
 }
 
 /// The `(name, value)` of an `InvalidParameter`, and a check that Display shows both.
@@ -115,4 +115,154 @@ fn settings_errors_name_the_parameter_and_its_value() {
     for (settings, name, value) in cases {
         assert_eq!(refused_settings(settings), (name.into(), value.into()));
     }
+}
+
+fn regular(
+    n: usize,
+    arm: f64,
+    kf: f64,
+    kt: f64,
+    omega_max: f64,
+) -> Result<TiltRotorVehicle, TiltError> {
+    TiltRotorVehicle::regular(n, arm, kf, kt, 100.0, omega_max, 1.0)
+}
+
+/// Vehicles whose derived quantities overflow or underflow (which once hung the SVD or gave
+/// infinite bounds) are refused, naming the derived quantity.
+#[test]
+fn vehicles_with_non_finite_derived_quantities_are_refused() {
+    let cases = [
+        (
+            regular(6, 0.25, 2.5e-5, 1e308, 500.0),
+            "rotors[0].kt/kf",
+            "inf",
+        ),
+        (
+            regular(6, 0.25, 1e-320, 5e-7, 500.0),
+            "rotors[0].kt/kf",
+            "inf",
+        ),
+        (
+            regular(6, 0.25, 1e-320, 0.0, 500.0),
+            "rotors[0].thrust_max (kf omega_max²)",
+            &format!("{:?}", 1e-320 * 500.0 * 500.0),
+        ),
+        (
+            regular(6, 0.25, 2.5e-5, 5e-7, 1e200),
+            "rotors[0].omega_max²",
+            "inf",
+        ),
+        (
+            regular(6, 0.25, 10.0, 5e-7, 1e154),
+            "rotors[0].thrust_max (kf omega_max²)",
+            "inf",
+        ),
+    ];
+    for (result, name, value) in cases {
+        assert_eq!(named(result.unwrap_err()), (name.into(), value.into()));
+    }
+    let (name, _) = named(
+        TiltRotorVehicle::regular(6, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, f64::INFINITY).unwrap_err(),
+    );
+    assert_eq!(name, "rotors[0].tilt_max");
+    // A position near f64::MAX on both axes: finite, but `ℓ × y_r` in Γ overflows.
+    let mut rotors = paper().rotors().to_vec();
+    rotors[2].position = [1.7e308, 1.7e308, 0.0];
+    rotors[2].orientation = tilt_qp::Rotor::radial_orientation(rotors[2].position).unwrap();
+    let (name, value) = named(TiltRotorVehicle::new(rotors).unwrap_err());
+    assert_eq!(name, "effectiveness Γ, column 4 (rotors[2])");
+    assert!(value.contains("inf"), "{value}");
+    // Γ is finite but the torque an arm of 1.7e308 m gives is not.
+    let (name, value) = named(regular(6, 1.7e308, 2.5e-5, 5e-7, 500.0).unwrap_err());
+    assert!(name.starts_with("largest wrench |Γ| T_max"), "{name}");
+    assert_eq!(value, "inf");
+    // Γ is finite but a thrust of 2.5e303 N times the arm is not.
+    let (name, value) = named(regular(6, 1e10, 1e3, 5e-7, 1e150).unwrap_err());
+    assert!(name.starts_with("largest wrench |Γ| T_max"), "{name}");
+    assert_eq!(value, "inf");
+}
+
+/// Arms whose squared norm overflows or underflows once panicked in the radial frame; now
+/// they give a frame and the vehicle is judged on its rank.
+#[test]
+fn huge_and_tiny_arms_build_or_are_rank_deficient() {
+    for arm in [1e155, 1e-170, 1e300, 1e-300, 5e-324] {
+        match regular(6, arm, 2.5e-5, 5e-7, 500.0) {
+            Ok(_) | Err(TiltError::RankDeficient { .. }) => {}
+            Err(other) => panic!("arm {arm}: {other}"),
+        }
+    }
+}
+
+#[test]
+fn the_radial_frame_is_orthonormal_for_any_finite_position_off_the_axis() {
+    let huge = 1.7e308;
+    let tiny = 5e-324;
+    for position in [
+        [huge, huge, 0.0],
+        [-huge, huge, huge],
+        [huge, tiny, 0.0],
+        [tiny, 0.0, 0.0],
+        [-tiny, tiny, -1.0],
+        [1e-170, -1e-170, 0.0],
+        [1e155, 2e155, 0.0],
+        [0.3, -0.4, 0.0],
+    ] {
+        let frame = tilt_qp::Rotor::radial_orientation(position).unwrap();
+        let [x, y, z] = frame;
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        for (a, b, want) in [
+            (x, x, 1.0),
+            (y, y, 1.0),
+            (z, z, 1.0),
+            (x, y, 0.0),
+            (x, z, 0.0),
+            (y, z, 0.0),
+        ] {
+            assert!((dot(a, b) - want).abs() < 1e-15, "{position:?}: {frame:?}");
+        }
+        // x_r points at the axis, against the horizontal position (scaled to stay finite).
+        let scale = position[0].abs().max(position[1].abs());
+        let (px, py) = (position[0] / scale, position[1] / scale);
+        assert!(
+            (x[0] * py - x[1] * px).abs() < 1e-15,
+            "{position:?}: {frame:?}"
+        );
+        assert!(x[0] * px + x[1] * py < 0.0, "{position:?}: {frame:?}");
+        assert_eq!(z, [0.0, 0.0, 1.0]);
+    }
+    assert_eq!(tilt_qp::Rotor::radial_orientation([0.0, -0.0, 4.0]), None);
+}
+
+#[test]
+fn rotor_counts_are_capped_before_any_allocation() {
+    assert_eq!(tilt_qp::MAX_ROTORS, 256);
+    for n in [0, 1, tilt_qp::MAX_ROTORS + 1, usize::MAX] {
+        assert_eq!(
+            named(regular(n, 0.25, 2.5e-5, 5e-7, 500.0).unwrap_err()),
+            ("n".into(), n.to_string())
+        );
+    }
+    assert!(regular(tilt_qp::MAX_ROTORS, 0.25, 2.5e-5, 5e-7, 500.0).is_ok());
+    let rotor = paper().rotors()[0].clone();
+    for n in [1, tilt_qp::MAX_ROTORS + 1] {
+        assert_eq!(
+            named(TiltRotorVehicle::new(vec![rotor.clone(); n]).unwrap_err()),
+            ("rotors".into(), n.to_string())
+        );
+    }
+}
+
+#[test]
+fn the_paper_vehicle_is_a_result() {
+    let vehicle: Result<TiltRotorVehicle, TiltError> = TiltRotorVehicle::nery_bezerra_santos();
+    assert_eq!(vehicle.unwrap().len(), 6);
+}
+
+#[test]
+fn the_wrench_of_a_wrongly_sized_thrust_vector_is_nan() {
+    let vehicle = paper();
+    assert!(vehicle.wrench(&[1.0; 11]).iter().all(|w| w.is_nan()));
+    assert!(vehicle.wrench(&[1.0; 13]).iter().all(|w| w.is_nan()));
+    assert!(vehicle.wrench(&[0.0; 12]).iter().all(|&w| w == 0.0));
 }
