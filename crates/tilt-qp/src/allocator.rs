@@ -4,7 +4,7 @@ use clarabel::solver::SolverStatus;
 
 use crate::error::TiltError;
 use crate::problem::{ExactProblem, Outcome, RelaxedProblem};
-use crate::sets::{clip, speed_and_tilt, violations};
+use crate::sets::{clip, speed_and_tilt, upright, violations};
 use crate::settings::TiltSettings;
 use crate::shortcut::Unconstrained;
 use crate::vehicle::TiltRotorVehicle;
@@ -156,18 +156,14 @@ pub struct TiltAllocator {
 }
 
 /// The thrust vector every rotor can hold: upright at its least thrust.
-fn upright(vehicle: &TiltRotorVehicle) -> Vec<f64> {
-    vehicle
-        .rotors()
-        .iter()
-        .flat_map(|r| [0.0, r.thrust_min()])
-        .collect()
+fn start(vehicle: &TiltRotorVehicle) -> Vec<f64> {
+    vehicle.rotors().iter().flat_map(upright).collect()
 }
 
 impl TiltAllocator {
     /// Builds both programs once; every command after that only updates their data.
     pub fn new(vehicle: TiltRotorVehicle, settings: TiltSettings) -> Result<Self, TiltError> {
-        settings.validate(vehicle.len())?;
+        settings.validate(&vehicle)?;
         Ok(Self {
             exact: ExactProblem::new(&vehicle, &settings)?,
             fallback: RelaxedProblem::new(&vehicle, &settings)?,
@@ -176,7 +172,7 @@ impl TiltAllocator {
             } else {
                 None
             },
-            previous: upright(&vehicle),
+            previous: start(&vehicle),
             vehicle,
             settings,
         })
@@ -254,10 +250,10 @@ pub struct TiltRelaxed {
 impl TiltRelaxed {
     /// Builds the program once.
     pub fn new(vehicle: TiltRotorVehicle, settings: TiltSettings) -> Result<Self, TiltError> {
-        settings.validate(vehicle.len())?;
+        settings.validate(&vehicle)?;
         Ok(Self {
             problem: RelaxedProblem::new(&vehicle, &settings)?,
-            previous: upright(&vehicle),
+            previous: start(&vehicle),
             vehicle,
             settings,
         })

@@ -198,7 +198,7 @@ impl ExactProblem {
             .map(|(j, d)| vec![(j, d)])
             .collect();
         let p = csc(2 * n, &diag);
-        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel(), 6)?;
+        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 6)?;
         Ok(Self {
             conic,
             smoothing: settings.smoothing,
@@ -263,7 +263,7 @@ impl RelaxedProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
-        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel(), 0)?;
+        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
         let largest_thrust = vehicle
             .rotors()
             .iter()

@@ -29,6 +29,13 @@ impl ThrustSet {
 /// A linear constraint `a · (f_y, f_z) ≤ b`.
 pub(crate) type HalfPlane = ([f64; 2], f64);
 
+/// The thrust every allocator starts from, upright at the rotor's least thrust: on the
+/// wedge and the floor of `C_i`, and strictly inside its upper bound once the settings are
+/// validated ([`chords_hold_upright`]).
+pub(crate) fn upright(rotor: &Rotor) -> [f64; 2] {
+    [0.0, rotor.thrust_min()]
+}
+
 /// The linear part of `C_i`, eqs. (16)–(21): the wedge `|f_y| ≤ tan(ε_max) f_z` and
 /// `f_z ≥ k_f ω_min²`, plus the chords of the polytope if asked for.
 pub(crate) fn half_planes(rotor: &Rotor, set: ThrustSet) -> Vec<HalfPlane> {
@@ -39,16 +46,28 @@ pub(crate) fn half_planes(rotor: &Rotor, set: ThrustSet) -> Vec<HalfPlane> {
         ([0.0, -1.0], -rotor.thrust_min()),
     ];
     if let ThrustSet::Polytope { facets } = set {
-        // Chord k joins the vertices at tilts θ_k, θ_{k+1}; its outward normal points at the
-        // mid tilt φ, where a thrust of magnitude f is f (−sin φ, cos φ).
-        let half = rotor.tilt_max / facets as f64;
-        let reach = rotor.thrust_max() * half.cos();
-        rows.extend((0..facets).map(|k| {
-            let phi = -rotor.tilt_max + (2 * k + 1) as f64 * half;
-            ([-phi.sin(), phi.cos()], reach)
-        }));
+        rows.extend(chords(rotor, facets));
     }
     rows
+}
+
+/// The polytope's upper bound: chord k joins the vertices at tilts θ_k, θ_{k+1}; its outward
+/// normal points at the mid tilt φ, where a thrust of magnitude f is f (−sin φ, cos φ).
+fn chords(rotor: &Rotor, facets: usize) -> impl Iterator<Item = HalfPlane> + '_ {
+    let half = rotor.tilt_max / facets as f64;
+    let reach = rotor.thrust_max() * half.cos();
+    (0..facets).map(move |k| {
+        let phi = -rotor.tilt_max + (2 * k + 1) as f64 * half;
+        ([-phi.sin(), phi.cos()], reach)
+    })
+}
+
+/// Whether the upright thrust lies strictly below every chord: too few chords on a wide
+/// tilt range leave `C_i` empty. (The cone always holds it: `thrust_min < thrust_max` is a
+/// rotor check.)
+pub(crate) fn chords_hold_upright(rotor: &Rotor, facets: usize) -> bool {
+    let [fy, fz] = upright(rotor);
+    chords(rotor, facets).all(|(a, b)| a[0] * fy + a[1] * fz < b)
 }
 
 /// Speed and tilt commands for a planar thrust, eqs. (22)–(23), before any limit.

@@ -3,7 +3,8 @@
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
 
 use crate::error::TiltError;
-use crate::sets::ThrustSet;
+use crate::sets::{chords_hold_upright, ThrustSet};
+use crate::vehicle::TiltRotorVehicle;
 
 /// Most chords of a polytope set: far more than any accuracy needs, and it bounds the
 /// program's size.
@@ -90,8 +91,9 @@ impl TiltSettings {
             .collect()
     }
 
-    /// Checks every value against a vehicle of `n` rotors; each error names the value.
-    pub fn validate(&self, n: usize) -> Result<(), TiltError> {
+    /// Checks every value against `vehicle`; each error names the value.
+    pub fn validate(&self, vehicle: &TiltRotorVehicle) -> Result<(), TiltError> {
+        let n = vehicle.len();
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if let ThrustSet::Polytope { facets } = self.thrust_set {
             if !(1..=MAX_FACETS).contains(&facets) {
@@ -99,6 +101,18 @@ impl TiltSettings {
                     "facets",
                     facets,
                     "an integer in [1, 1024]",
+                ));
+            }
+            // The allocators start from the upright thrust.
+            if !vehicle
+                .rotors()
+                .iter()
+                .all(|r| chords_hold_upright(r, facets))
+            {
+                return Err(TiltError::invalid(
+                    "facets",
+                    facets,
+                    "enough for every C_i to hold the upright thrust (0, kf omega_min²) strictly",
                 ));
             }
         }
@@ -165,7 +179,7 @@ impl TiltSettings {
 
     /// Clarabel's settings: presolve off so that `b` and `q` can be updated in place;
     /// refinement as asked.
-    pub(crate) fn clarabel(&self) -> DefaultSettings<f64> {
+    pub(crate) fn clarabel(&self) -> Result<DefaultSettings<f64>, TiltError> {
         DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
@@ -176,6 +190,6 @@ impl TiltSettings {
             .tol_gap_rel(self.tolerance)
             .tol_feas(self.tolerance)
             .build()
-            .unwrap_or_default()
+            .map_err(|e| TiltError::Setup(format!("Clarabel settings: {e}")))
     }
 }

@@ -1,6 +1,6 @@
 //! Bad vehicles and settings are refused with an error naming the parameter and its value.
 
-use tilt_qp::{ThrustSet, TiltAllocator, TiltError, TiltRotorVehicle, TiltSettings};
+use tilt_qp::{ThrustSet, TiltAllocator, TiltError, TiltRelaxed, TiltRotorVehicle, TiltSettings};
 
 fn paper() -> TiltRotorVehicle {
     TiltRotorVehicle::nery_bezerra_santos().unwrap()
@@ -265,4 +265,26 @@ fn the_wrench_of_a_wrongly_sized_thrust_vector_is_nan() {
     assert!(vehicle.wrench(&[1.0; 11]).iter().all(|w| w.is_nan()));
     assert!(vehicle.wrench(&[1.0; 13]).iter().all(|w| w.is_nan()));
     assert!(vehicle.wrench(&[0.0; 12]).iter().all(|&w| w == 0.0));
+}
+
+/// One chord over ±1.55 rad lies at `f_z = T_max cos 1.55 ≈ 0.13 N`, below the least thrust
+/// 0.25 N: that `C_i` is empty, and once was built silently.
+#[test]
+fn a_polytope_too_coarse_to_hold_the_upright_thrust_is_refused() {
+    let wide = TiltRotorVehicle::regular(6, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, 1.55).unwrap();
+    let coarse = TiltSettings::default().with_thrust_set(ThrustSet::Polytope { facets: 1 });
+    let expected = ("facets".to_string(), "1".to_string());
+    assert_eq!(named(coarse.validate(&wide).unwrap_err()), expected);
+    assert_eq!(
+        named(TiltAllocator::new(wide.clone(), coarse.clone()).unwrap_err()),
+        expected
+    );
+    assert_eq!(
+        named(TiltRelaxed::new(wide.clone(), coarse.clone()).unwrap_err()),
+        expected
+    );
+    // Two chords hold it, and so does one on the paper's ±60°.
+    let finer = TiltSettings::default().with_thrust_set(ThrustSet::Polytope { facets: 2 });
+    assert!(TiltAllocator::new(wide, finer).is_ok());
+    assert!(TiltAllocator::new(paper(), coarse).is_ok());
 }
