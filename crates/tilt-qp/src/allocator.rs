@@ -7,7 +7,7 @@ use crate::problem::{ExactProblem, Outcome, RelaxedProblem};
 use crate::sets::{clip, speed_and_tilt, upright, violations};
 use crate::settings::TiltSettings;
 use crate::shortcut::Unconstrained;
-use crate::vehicle::TiltRotorVehicle;
+use crate::vehicle::{TiltRotorVehicle, MAX_ROTORS};
 
 /// How an allocation ended. Never a panic: a failed solve is a status and the speeds and
 /// angles still respect every bound.
@@ -42,6 +42,7 @@ impl TiltStatus {
         match status {
             SolverStatus::MaxIterations => Self::MaxIterations,
             SolverStatus::MaxTime => Self::MaxTime,
+            // Everything else, "solved" with a non-finite x included.
             _ => Self::NumericalError,
         }
     }
@@ -71,7 +72,17 @@ pub struct TiltAllocation {
     pub achieved: [f64; 6],
     /// How the allocation ended.
     pub status: TiltStatus,
-    /// The objective value of the last program solved (0 for the pseudo-inverse).
+    /// The objective of the program that ran, evaluated at `thrust` (so, when a solve
+    /// failed, at the previous command that was kept), `x_prev` being the previous command:
+    /// - [`TiltAllocator`], when Problem 2 or its closed-form shortcut gave the command:
+    ///   `xᵀ D x − 2λ x_prevᵀ x`, `D = diag(w_i + λ)`, i.e. `Σ w_i |f_i|² + λ |x − x_prev|²`
+    ///   less `λ |x_prev|²`;
+    /// - [`TiltAllocator`] when its fallback ran, and [`TiltRelaxed`]: `½ xᵀ P x + qᵀ x`,
+    ///   i.e. `|W (Γ x − u)|² + ρ Σ w_i |f_i|² + λ |x − x_prev|²` less `|W u|² + λ |x_prev|²`
+    ///   (negative when saturated; ±inf only if a command near `f64::MAX` overflows it);
+    /// - the pseudo-inverse ([`TiltPseudoInverse`]): 0.
+    ///
+    /// Never NaN.
     pub cost: f64,
     /// Interior-point iterations, all solves together.
     pub iterations: u32,
@@ -81,8 +92,10 @@ pub struct TiltAllocation {
 }
 
 impl TiltAllocation {
-    /// An empty result for `n` rotors, to be filled by [`TiltAllocate::allocate_into`].
+    /// An empty result for `n` rotors (at most [`MAX_ROTORS`]: no vehicle has more), to be
+    /// filled by [`TiltAllocate::allocate_into`], which resizes it to the vehicle if needed.
     pub fn new(n: usize) -> Self {
+        let n = n.min(MAX_ROTORS);
         Self {
             omega: vec![0.0; n],
             tilt: vec![0.0; n],
@@ -97,11 +110,25 @@ impl TiltAllocation {
 
     /// Fills speeds, tilts, thrusts, wrench and violations from the raw thrust vector `x`.
     fn finish(&mut self, vehicle: &TiltRotorVehicle, x: &[f64]) {
+        let n = vehicle.len();
+        self.omega.resize(n, 0.0);
+        self.tilt.resize(n, 0.0);
+        self.thrust.resize(n, [0.0; 2]);
         self.violations = 0;
-        for (i, rotor) in vehicle.rotors().iter().enumerate() {
-            let (omega, tilt) = speed_and_tilt(rotor, [x[2 * i], x[2 * i + 1]]);
-            self.violations += violations(rotor, omega, tilt);
-            (self.omega[i], self.tilt[i], self.thrust[i]) = clip(rotor, omega, tilt);
+        let outputs = self
+            .omega
+            .iter_mut()
+            .zip(self.tilt.iter_mut())
+            .zip(self.thrust.iter_mut());
+        for ((rotor, f), ((omega, tilt), thrust)) in
+            vehicle.rotors().iter().zip(x.chunks_exact(2)).zip(outputs)
+        {
+            let (raw_omega, raw_tilt) = match f {
+                [fy, fz] => speed_and_tilt(rotor, [*fy, *fz]),
+                _ => (f64::NAN, f64::NAN),
+            };
+            self.violations += violations(rotor, raw_omega, raw_tilt);
+            (*omega, *tilt, *thrust) = clip(rotor, raw_omega, raw_tilt);
         }
         self.achieved = vehicle.wrench(self.thrust.as_flattened());
     }
@@ -131,8 +158,8 @@ pub trait TiltAllocate {
     /// The vehicle allocated for.
     fn vehicle(&self) -> &TiltRotorVehicle;
 
-    /// Allocates `u` into `out` (sized for this vehicle by [`TiltAllocation::new`]),
-    /// reusing its buffers.
+    /// Allocates `u` into `out` (sized for this vehicle by [`TiltAllocation::new`]; resized
+    /// if not), reusing its buffers.
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError>;
 
     /// Allocates `u`.
@@ -141,6 +168,100 @@ pub trait TiltAllocate {
         self.allocate_into(u, &mut out)?;
         Ok(out)
     }
+}
+
+/// The thrust vector every rotor can hold: upright at its least thrust.
+fn start(vehicle: &TiltRotorVehicle) -> Vec<f64> {
+    vehicle.rotors().iter().flat_map(upright).collect()
+}
+
+/// The command a solver-backed allocator keeps, and room for the next candidate.
+#[derive(Debug)]
+struct Memory {
+    /// The last accepted thrust vector (the upright start before any): within every bound,
+    /// so it is what a failed solve returns.
+    previous: Vec<f64>,
+    candidate: Vec<f64>,
+}
+
+impl Memory {
+    fn new(vehicle: &TiltRotorVehicle) -> Self {
+        let previous = start(vehicle);
+        Self {
+            candidate: previous.clone(),
+            previous,
+        }
+    }
+
+    /// Copies a solved, finite `x` into the candidate; false (candidate unusable) otherwise.
+    fn offer(&mut self, outcome: &Outcome<'_>) -> bool {
+        let usable = solved(outcome.status)
+            && outcome.x.len() == self.candidate.len()
+            && outcome.x.iter().all(|v| v.is_finite());
+        if usable {
+            self.candidate.copy_from_slice(outcome.x);
+        }
+        usable
+    }
+
+    /// The thrust vector to return: the candidate if accepted, else the previous command.
+    fn returned(&self, accepted: bool) -> &[f64] {
+        if accepted {
+            &self.candidate
+        } else {
+            &self.previous
+        }
+    }
+
+    /// Makes an accepted candidate the previous command.
+    fn commit(&mut self, accepted: bool) {
+        if accepted {
+            core::mem::swap(&mut self.previous, &mut self.candidate);
+        }
+    }
+}
+
+/// Relative wrench error below which the relaxed and pseudo-inverse results count as solved.
+const WRENCH_TOLERANCE: f64 = 1e-6;
+
+fn produced(u: &[f64; 6], achieved: &[f64; 6]) -> bool {
+    let scale = 1.0 + u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    u.iter()
+        .zip(achieved)
+        .all(|(a, b)| (a - b).abs() <= WRENCH_TOLERANCE * scale)
+}
+
+/// Whether `u` might be producible: no component beyond what any thrusts in `C` give.
+fn within_reach(u: &[f64; 6], vehicle: &TiltRotorVehicle) -> bool {
+    u.iter()
+        .zip(vehicle.max_wrench())
+        .all(|(u, reach)| u.abs() <= *reach)
+}
+
+/// Runs the fallback program and fills `out`: with its solution if usable, else with the
+/// kept previous command and the failure (`earlier`, a failure of Problem 2, first).
+fn run_fallback(
+    problem: &mut RelaxedProblem,
+    memory: &mut Memory,
+    vehicle: &TiltRotorVehicle,
+    u: &[f64; 6],
+    earlier: Option<TiltStatus>,
+    out: &mut TiltAllocation,
+) {
+    let outcome = problem.solve(u, &memory.previous);
+    out.iterations += outcome.iterations;
+    let status = outcome.status;
+    let accepted = memory.offer(&outcome);
+    out.finish(vehicle, memory.returned(accepted));
+    out.cost = problem.objective(out.thrust.as_flattened());
+    out.status = if !accepted {
+        earlier.unwrap_or(TiltStatus::failure(status))
+    } else if produced(u, &out.achieved) {
+        TiltStatus::Solved
+    } else {
+        TiltStatus::Saturated
+    };
+    memory.commit(accepted);
 }
 
 /// The proposed allocator: Problem 2 of Nery, Bezerra & Santos on the convex set `C`, with
@@ -152,12 +273,7 @@ pub struct TiltAllocator {
     exact: ExactProblem,
     fallback: RelaxedProblem,
     unconstrained: Option<Unconstrained>,
-    previous: Vec<f64>,
-}
-
-/// The thrust vector every rotor can hold: upright at its least thrust.
-fn start(vehicle: &TiltRotorVehicle) -> Vec<f64> {
-    vehicle.rotors().iter().flat_map(upright).collect()
+    memory: Memory,
 }
 
 impl TiltAllocator {
@@ -172,7 +288,7 @@ impl TiltAllocator {
             } else {
                 None
             },
-            previous: start(&vehicle),
+            memory: Memory::new(&vehicle),
             vehicle,
             settings,
         })
@@ -182,12 +298,15 @@ impl TiltAllocator {
     pub fn settings(&self) -> &TiltSettings {
         &self.settings
     }
-}
 
-/// Copies a solved `x` into `store`, or keeps `store` when the solver returned non-finite values.
-fn accept(store: &mut [f64], outcome: &Outcome<'_>) {
-    if outcome.x.iter().all(|v| v.is_finite()) {
-        store.copy_from_slice(outcome.x);
+    /// Fills `out` from Problem 2's solution, now in the candidate.
+    fn finish_exact(&mut self, out: &mut TiltAllocation, iterations: u32) {
+        out.finish(&self.vehicle, &self.memory.candidate);
+        out.cost = self
+            .exact
+            .objective(out.thrust.as_flattened(), &self.memory.previous);
+        (out.status, out.iterations) = (TiltStatus::Solved, iterations);
+        self.memory.commit(true);
     }
 }
 
@@ -198,41 +317,37 @@ impl TiltAllocate for TiltAllocator {
 
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
-        if let Some(shortcut) = self.unconstrained.as_mut() {
-            if let Some(cost) = shortcut.solve(u, &self.previous) {
-                self.previous.copy_from_slice(&shortcut.x);
-                out.finish(&self.vehicle, &self.previous);
-                (out.status, out.cost, out.iterations) = (TiltStatus::Solved, cost, 0);
+        // Beyond reach Problem 2 is infeasible: straight to the fallback, and Clarabel never
+        // sees a huge `b`.
+        let reachable = within_reach(u, &self.vehicle);
+        if let Some(shortcut) = self.unconstrained.as_mut().filter(|_| reachable) {
+            if let Some(x) = shortcut.solve(u, &self.memory.previous) {
+                self.memory.candidate.copy_from_slice(x);
+                self.finish_exact(out, 0);
                 return Ok(());
             }
         }
-        let exact = self.exact.solve(u, &self.previous);
-        out.iterations = exact.iterations;
-        out.cost = exact.cost;
-        if solved(exact.status) {
-            accept(&mut self.previous, &exact);
-            out.finish(&self.vehicle, &self.previous);
-            out.status = TiltStatus::Solved;
-            return Ok(());
+        let mut failure = None;
+        out.iterations = 0;
+        if reachable {
+            let exact = self.exact.solve(u, &self.memory.previous);
+            let (status, iterations) = (exact.status, exact.iterations);
+            if self.memory.offer(&exact) {
+                self.finish_exact(out, iterations);
+                return Ok(());
+            }
+            out.iterations = iterations;
+            // Not producible within C, or the solve failed.
+            failure = (!infeasible(status)).then(|| TiltStatus::failure(status));
         }
-        // Not producible within C (or the solve failed): the bounded fallback.
-        let failure = (!infeasible(exact.status)).then(|| TiltStatus::failure(exact.status));
-        let fallback = self.fallback.solve(u, &self.previous);
-        out.iterations += fallback.iterations;
-        out.cost = fallback.cost;
-        let fallback_status = fallback.status;
-        if solved(fallback_status) {
-            accept(&mut self.previous, &fallback);
-        }
-        // Otherwise the previous command stays: it respects every bound.
-        out.finish(&self.vehicle, &self.previous);
-        out.status = if !solved(fallback_status) {
-            failure.unwrap_or(TiltStatus::failure(fallback_status))
-        } else if produced(u, &out.achieved) {
-            TiltStatus::Solved
-        } else {
-            TiltStatus::Saturated
-        };
+        run_fallback(
+            &mut self.fallback,
+            &mut self.memory,
+            &self.vehicle,
+            u,
+            failure,
+            out,
+        );
         Ok(())
     }
 }
@@ -244,7 +359,7 @@ pub struct TiltRelaxed {
     vehicle: TiltRotorVehicle,
     settings: TiltSettings,
     problem: RelaxedProblem,
-    previous: Vec<f64>,
+    memory: Memory,
 }
 
 impl TiltRelaxed {
@@ -253,7 +368,7 @@ impl TiltRelaxed {
         settings.validate(&vehicle)?;
         Ok(Self {
             problem: RelaxedProblem::new(&vehicle, &settings)?,
-            previous: start(&vehicle),
+            memory: Memory::new(&vehicle),
             vehicle,
             settings,
         })
@@ -265,16 +380,6 @@ impl TiltRelaxed {
     }
 }
 
-/// Relative wrench error below which the relaxed and pseudo-inverse results count as solved.
-const WRENCH_TOLERANCE: f64 = 1e-6;
-
-fn produced(u: &[f64; 6], achieved: &[f64; 6]) -> bool {
-    let scale = 1.0 + u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    u.iter()
-        .zip(achieved)
-        .all(|(a, b)| (a - b).abs() <= WRENCH_TOLERANCE * scale)
-}
-
 impl TiltAllocate for TiltRelaxed {
     fn vehicle(&self) -> &TiltRotorVehicle {
         &self.vehicle
@@ -282,19 +387,15 @@ impl TiltAllocate for TiltRelaxed {
 
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
-        let outcome = self.problem.solve(u, &self.previous);
-        out.iterations = outcome.iterations;
-        out.cost = outcome.cost;
-        let status = outcome.status;
-        accept(&mut self.previous, &outcome);
-        out.finish(&self.vehicle, &self.previous);
-        out.status = if !solved(status) {
-            TiltStatus::failure(status)
-        } else if produced(u, &out.achieved) {
-            TiltStatus::Solved
-        } else {
-            TiltStatus::Saturated
-        };
+        out.iterations = 0;
+        run_fallback(
+            &mut self.problem,
+            &mut self.memory,
+            &self.vehicle,
+            u,
+            None,
+            out,
+        );
         Ok(())
     }
 }
@@ -326,8 +427,8 @@ impl TiltAllocate for TiltPseudoInverse {
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
         let pinv = self.vehicle.effectiveness_pinv();
-        for (j, x) in self.x.iter_mut().enumerate() {
-            *x = (0..6).map(|r| pinv[(j, r)] * u[r]).sum();
+        for (x, row) in self.x.iter_mut().zip(pinv.row_iter()) {
+            *x = row.iter().zip(u).map(|(a, b)| a * b).sum();
         }
         out.iterations = 0;
         out.cost = 0.0;

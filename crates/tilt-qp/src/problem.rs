@@ -35,7 +35,6 @@ impl std::fmt::Debug for Conic {
 pub(crate) struct Outcome<'a> {
     pub status: SolverStatus,
     pub x: &'a [f64],
-    pub cost: f64,
     pub iterations: u32,
 }
 
@@ -93,7 +92,6 @@ impl Conic {
             return Outcome {
                 status: SolverStatus::NumericalError,
                 x: &self.solver.solution.x,
-                cost: f64::NAN,
                 iterations: 0,
             };
         }
@@ -102,7 +100,6 @@ impl Conic {
         Outcome {
             status: s.status,
             x: &s.x,
-            cost: s.obj_val,
             iterations: s.iterations,
         }
     }
@@ -125,7 +122,7 @@ fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
 
 /// The constraint rows of `C = C_1 × … × C_n` appended below `start` rows, with their `b`
 /// and cones: the half-planes of every rotor, then one 3-row second-order cone per rotor
-/// (`(f_max, f_y, f_z) ∈ SOC`) for the exact set.
+/// (`(f_max, f_y, f_z) ∈ SOC`) for the exact set. `columns` holds the `2n` columns of `A`.
 fn thrust_set_rows(
     vehicle: &TiltRotorVehicle,
     set: ThrustSet,
@@ -136,50 +133,83 @@ fn thrust_set_rows(
 ) {
     let mut row = start;
     let mut linear = 0;
-    for (i, rotor) in vehicle.rotors().iter().enumerate() {
-        for (a, bound) in half_planes(rotor, set) {
-            columns[2 * i].push((row, a[0]));
-            columns[2 * i + 1].push((row, a[1]));
-            b.push(bound);
-            row += 1;
-            linear += 1;
+    for (pair, rotor) in columns.chunks_exact_mut(2).zip(vehicle.rotors()) {
+        if let [fy, fz] = pair {
+            for (a, bound) in half_planes(rotor, set) {
+                fy.push((row, a[0]));
+                fz.push((row, a[1]));
+                b.push(bound);
+                row += 1;
+                linear += 1;
+            }
         }
     }
     cones.push(SupportedConeT::NonnegativeConeT(linear));
     if set == ThrustSet::Soc {
-        for (i, rotor) in vehicle.rotors().iter().enumerate() {
-            columns[2 * i].push((row + 1, -1.0));
-            columns[2 * i + 1].push((row + 2, -1.0));
-            b.extend([rotor.thrust_max(), 0.0, 0.0]);
-            cones.push(SupportedConeT::SecondOrderConeT(3));
-            row += 3;
+        for (pair, rotor) in columns.chunks_exact_mut(2).zip(vehicle.rotors()) {
+            if let [fy, fz] = pair {
+                fy.push((row + 1, -1.0));
+                fz.push((row + 2, -1.0));
+                b.extend([rotor.thrust_max(), 0.0, 0.0]);
+                cones.push(SupportedConeT::SecondOrderConeT(3));
+                row += 3;
+            }
         }
     }
 }
 
-/// Per-variable diagonal of the cost `Σ w_i |f_i|² + λ |x − x_prev|²` (times 2, Clarabel's ½).
-fn cost_diagonal(settings: &TiltSettings, n: usize) -> Vec<f64> {
-    settings
-        .cost_diagonal(n)
-        .into_iter()
-        .map(|d| 2.0 * d)
+/// Each variable's largest magnitude over `C`: its rotor's `T_max`.
+fn variable_limits(vehicle: &TiltRotorVehicle) -> Vec<f64> {
+    vehicle
+        .rotors()
+        .iter()
+        .flat_map(|r| [r.thrust_max(); 2])
         .collect()
 }
 
-/// Problem 2 of the paper: min cost s.t. `Γ x = u`, `x ∈ C`. Per command: `b[0..6] = u`,
-/// and `q = −2λ x_prev` when smoothing.
+/// Refuses a program whose objective could overflow over `C` (so a cost could be NaN),
+/// from a bound on its magnitude there.
+fn check_bound(name: &'static str, bound: f64) -> Result<(), TiltError> {
+    if bound.is_finite() {
+        Ok(())
+    } else {
+        Err(TiltError::invalid(
+            name,
+            bound,
+            "finite: weights or smoothing too large for this vehicle's thrusts",
+        ))
+    }
+}
+
+/// Problem 2 of the paper: min `xᵀ D x − 2λ x_prevᵀ x` (that is `Σ w_i |f_i|² + λ |x −
+/// x_prev|²` less a constant) s.t. `Γ x = u`, `x ∈ C`. Per command: `b[0..6] = u`, and
+/// `q = −2λ x_prev` when smoothing.
 #[derive(Debug)]
 pub(crate) struct ExactProblem {
     conic: Conic,
+    /// `D = diag(w_i + λ)`.
+    diagonal: Vec<f64>,
     smoothing: f64,
 }
 
 impl ExactProblem {
     pub fn new(vehicle: &TiltRotorVehicle, settings: &TiltSettings) -> Result<Self, TiltError> {
         let n = vehicle.len();
-        let gamma = vehicle.effectiveness();
-        let mut columns: Vec<Vec<(usize, f64)>> = (0..2 * n)
-            .map(|j| (0..6).map(|r| (r, gamma[(r, j)])).collect())
+        let diagonal = settings.cost_diagonal(n);
+        let limits = variable_limits(vehicle);
+        let lambda = settings.smoothing;
+        check_bound(
+            "Problem 2's objective bound Σ (D + 2λ) T_max²",
+            diagonal
+                .iter()
+                .zip(&limits)
+                .map(|(d, t)| (d + 2.0 * lambda) * t * t)
+                .sum(),
+        )?;
+        let mut columns: Vec<Vec<(usize, f64)>> = vehicle
+            .effectiveness()
+            .column_iter()
+            .map(|c| c.iter().copied().enumerate().collect())
             .collect();
         let mut b = vec![0.0; 6];
         let mut cones = vec![SupportedConeT::ZeroConeT(6)];
@@ -192,16 +222,18 @@ impl ExactProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
-        let diag: Vec<Vec<(usize, f64)>> = cost_diagonal(settings, n)
-            .into_iter()
+        // Clarabel's ½ xᵀ P x: P = 2D.
+        let p_columns: Vec<Vec<(usize, f64)>> = diagonal
+            .iter()
             .enumerate()
-            .map(|(j, d)| vec![(j, d)])
+            .map(|(j, d)| vec![(j, 2.0 * d)])
             .collect();
-        let p = csc(2 * n, &diag);
+        let p = csc(2 * n, &p_columns);
         let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 6)?;
         Ok(Self {
             conic,
-            smoothing: settings.smoothing,
+            diagonal,
+            smoothing: lambda,
         })
     }
 
@@ -213,25 +245,41 @@ impl ExactProblem {
         self.conic.set_b_head(u.iter().copied());
         self.conic.solve()
     }
+
+    /// The objective `xᵀ D x − 2λ x_prevᵀ x` at `x`.
+    pub fn objective(&self, x: &[f64], previous: &[f64]) -> f64 {
+        x.iter()
+            .zip(&self.diagonal)
+            .zip(previous)
+            .map(|((x, d), p)| d * x * x - 2.0 * self.smoothing * p * x)
+            .sum()
+    }
 }
 
 /// The bounded fallback and the relaxed allocator: min `|W (Γ x − u)|² + ρ Σ w_i |f_i|²
-/// (+ λ |x − x_prev|²)` s.t. `x ∈ C`. Per command only `q` changes.
+/// (+ λ |x − x_prev|²)` s.t. `x ∈ C`, as Clarabel's `½ xᵀ P x + qᵀ x` with
+/// `P = 2 (Γᵀ W² Γ + ρ diag(w) + λ I)` and `q = −2 Γᵀ W² u − 2λ x_prev` (the objective less
+/// the constants `|W u|² + λ |x_prev|²`). Per command only `q` changes.
 ///
 /// For huge commands `q` dwarfs `P` and the interior-point method stalls, so the whole
 /// objective is divided by `scale ≥ 1` (same minimiser): `P/scale`, `q/scale`.
 #[derive(Debug)]
 pub(crate) struct RelaxedProblem {
     conic: Conic,
-    /// `−2 Γᵀ W²`, so that `q = −2 Γᵀ W² u − 2λ x_prev`.
-    q_of_u: DMatrix<f64>,
+    /// `P`, dense, for the objective.
+    hessian: DMatrix<f64>,
+    /// Rows of `−2 Γᵀ W²`, so that `q = −2 Γᵀ W² u − 2λ x_prev`.
+    q_of_u: Vec<[f64; 6]>,
     smoothing: f64,
     p: CscMatrix<f64>,
     p_scaled: CscMatrix<f64>,
     /// `|q|∞` above which the objective is scaled down: what `P` gives at the largest thrust.
     q_reference: f64,
-    scale: f64,
-    q: Vec<f64>,
+    /// `1/scale` of the last solve.
+    p_factor: f64,
+    /// The last `q` as `σ q_unit`, `σ = max(1, |u|∞)`: `q_unit` cannot overflow.
+    q_unit: Vec<f64>,
+    sigma: f64,
 }
 
 impl RelaxedProblem {
@@ -242,14 +290,60 @@ impl RelaxedProblem {
             6,
             settings.wrench_weights.iter().map(|w| w * w),
         ));
-        let mut hessian = gamma.transpose() * &w2 * gamma * 2.0;
-        for j in 0..2 * n {
-            hessian[(j, j)] +=
-                2.0 * (settings.regularization * settings.rotor_weight(j / 2) + settings.smoothing);
+        let lambda = settings.smoothing;
+        let penalty = nalgebra::DVector::from_iterator(
+            2 * n,
+            (0..2 * n).map(|j| settings.regularization * settings.rotor_weight(j / 2) + lambda),
+        );
+        let hessian = (gamma.transpose() * &w2 * gamma + DMatrix::from_diagonal(&penalty)) * 2.0;
+        let q_of_u = gamma.transpose() * &w2 * -2.0;
+        let q_of_u: Vec<[f64; 6]> = q_of_u
+            .row_iter()
+            .map(|row| {
+                let mut r = [0.0; 6];
+                for (slot, v) in r.iter_mut().zip(row.iter()) {
+                    *slot = *v;
+                }
+                r
+            })
+            .collect();
+        // Over C, |x_j| ≤ t_j, |u/σ| ≤ 1 and |x_prev/σ| ≤ t: this bounds both terms of the
+        // objective, entries of P and q included.
+        let limits = variable_limits(vehicle);
+        let quadratic: f64 = hessian
+            .column_iter()
+            .zip(&limits)
+            .map(|(column, tj)| {
+                tj * column
+                    .iter()
+                    .zip(&limits)
+                    .map(|(h, t)| h.abs() * t)
+                    .sum::<f64>()
+            })
+            .sum();
+        let linear: f64 = q_of_u
+            .iter()
+            .zip(&limits)
+            .map(|(row, t)| t * (row.iter().map(|v| v.abs()).sum::<f64>() + 2.0 * lambda * t))
+            .sum();
+        check_bound(
+            "fallback objective bound ½ tᵀ|P|t + tᵀ|q|",
+            0.5 * quadratic + linear,
+        )?;
+        let largest_thrust = limits.iter().fold(0.0, |m: f64, t| m.max(*t));
+        let q_reference = hessian.amax() * largest_thrust;
+        if !q_reference.is_normal() {
+            return Err(TiltError::invalid(
+                "fallback scale |P|max T_max",
+                q_reference,
+                "finite, positive and normal: weights too small for this vehicle's thrusts",
+            ));
         }
         // Upper triangle, dense: the pattern is fixed whatever the values.
-        let upper: Vec<Vec<(usize, f64)>> = (0..2 * n)
-            .map(|j| (0..=j).map(|r| (r, hessian[(r, j)])).collect())
+        let upper: Vec<Vec<(usize, f64)>> = hessian
+            .column_iter()
+            .enumerate()
+            .map(|(j, column)| column.iter().copied().take(j + 1).enumerate().collect())
             .collect();
         let p = csc(2 * n, &upper);
         let mut columns = vec![Vec::new(); 2 * n];
@@ -264,43 +358,60 @@ impl RelaxedProblem {
         );
         let a = csc(b.len(), &columns);
         let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
-        let largest_thrust = vehicle
-            .rotors()
-            .iter()
-            .map(|r| r.thrust_max())
-            .fold(0.0, f64::max);
-        let q_reference = hessian.amax() * largest_thrust;
         Ok(Self {
             conic,
-            q_of_u: gamma.transpose() * &w2 * -2.0,
-            smoothing: settings.smoothing,
+            hessian,
+            q_of_u,
+            smoothing: lambda,
             p_scaled: p.clone(),
             p,
             q_reference,
-            scale: 1.0,
-            q: vec![0.0; 2 * n],
+            p_factor: 1.0,
+            q_unit: vec![0.0; 2 * n],
+            sigma: 1.0,
         })
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {
+        let sigma = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        let unit = u.map(|x| x / sigma);
         let lambda = self.smoothing;
-        // q = −2 Γᵀ W² u − 2λ x_prev, into a buffer kept between solves.
-        let mut largest = 0.0f64;
-        for (j, (qj, p)) in self.q.iter_mut().zip(previous).enumerate() {
-            *qj = (0..6).map(|r| self.q_of_u[(j, r)] * u[r]).sum::<f64>() - 2.0 * lambda * p;
-            largest = largest.max(qj.abs());
+        for (qj, (row, p)) in self.q_unit.iter_mut().zip(self.q_of_u.iter().zip(previous)) {
+            let tracking: f64 = row.iter().zip(&unit).map(|(a, b)| a * b).sum();
+            *qj = tracking - 2.0 * lambda * (p / sigma);
         }
-        let scale = (largest / self.q_reference).max(1.0);
-        if scale != self.scale {
+        self.sigma = sigma;
+        // q / scale = (σ / scale) q_unit with scale = max(1, σ |q_unit|∞ / q_reference),
+        // written so that neither factor overflows.
+        let largest = self.q_unit.iter().fold(0.0f64, |m, q| m.max(q.abs()));
+        let q_factor = if largest * sigma <= self.q_reference {
+            sigma
+        } else {
+            self.q_reference / largest
+        };
+        let p_factor = q_factor / sigma;
+        if p_factor != self.p_factor {
             for (scaled, base) in self.p_scaled.nzval.iter_mut().zip(&self.p.nzval) {
-                *scaled = base / scale;
+                *scaled = base * p_factor;
             }
             self.conic.set_p(&self.p_scaled);
-            self.scale = scale;
+            self.p_factor = p_factor;
         }
-        self.conic.set_q(self.q.iter().map(|qi| qi / scale));
-        let mut outcome = self.conic.solve();
-        outcome.cost *= scale;
-        outcome
+        self.conic.set_q(self.q_unit.iter().map(|q| q * q_factor));
+        self.conic.solve()
+    }
+
+    /// The objective `½ xᵀ P x + qᵀ x` at `x`, with `q` of the last solve, unscaled. Finite
+    /// over `C` unless `|u|` nears `f64::MAX` (then ±inf, never NaN: the quadratic term is
+    /// bounded at construction).
+    pub fn objective(&self, x: &[f64]) -> f64 {
+        let quadratic: f64 = self
+            .hessian
+            .column_iter()
+            .zip(x)
+            .map(|(column, xj)| xj * column.iter().zip(x).map(|(h, xi)| h * xi).sum::<f64>())
+            .sum();
+        let linear: f64 = self.q_unit.iter().zip(x).map(|(q, x)| q * x).sum();
+        0.5 * quadratic + self.sigma * linear
     }
 }

@@ -146,12 +146,14 @@ impl TiltSettings {
             .wrench_weights
             .iter()
             .enumerate()
-            .find(|(_, &w)| !positive(w))
+            .find(|(_, &w)| !(w > 0.0 && (w * w).is_normal()))
         {
+            // The fallback weighs by W²: a square that overflows or underflows would
+            // drop or swamp the command.
             return Err(TiltError::invalid(
                 format!("wrench_weights[{k}]"),
                 w,
-                "finite and > 0",
+                "> 0 with a finite, normal square (about 1.5e-154 to 1.3e154)",
             ));
         }
         if !positive(self.regularization) {

@@ -18,32 +18,47 @@ pub(crate) struct Unconstrained {
     k: Vec<Vec<f64>>,
     /// Per rotor: the linear part of `C_i` and, for the cone, `f_max`.
     sets: Vec<(Vec<HalfPlane>, Option<f64>)>,
-    /// `D` diagonal, for the cost.
-    d: Vec<f64>,
-    smoothing: f64,
     /// The last candidate.
-    pub x: Vec<f64>,
+    x: Vec<f64>,
+}
+
+/// Refuses `M` or `K` with a non-finite entry: `Γ D⁻¹ Γᵀ` is then numerically singular.
+fn check_finite(name: &'static str, matrix: &DMatrix<f64>) -> Result<(), TiltError> {
+    if matrix.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(TiltError::described(
+            name,
+            "a matrix with non-finite entries",
+            "finite: rotor_weights + smoothing too small for this vehicle (or shortcut = false)",
+        ))
+    }
 }
 
 impl Unconstrained {
     pub fn new(vehicle: &TiltRotorVehicle, settings: &TiltSettings) -> Result<Self, TiltError> {
         let n2 = 2 * vehicle.len();
         let lambda = settings.smoothing;
-        let d = settings.cost_diagonal(vehicle.len());
         let gamma = vehicle.effectiveness();
         let d_inv = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
             n2,
-            d.iter().map(|x| 1.0 / x),
+            settings
+                .cost_diagonal(vehicle.len())
+                .iter()
+                .map(|x| 1.0 / x),
         ));
         let s = gamma * &d_inv * gamma.transpose();
-        let s_inv = s
-            .try_inverse()
-            .ok_or(TiltError::RankDeficient { rank: 5 })?;
+        let name = "shortcut matrix M = D⁻¹ Γᵀ (Γ D⁻¹ Γᵀ)⁻¹";
+        let s_inv = s.try_inverse().ok_or_else(|| {
+            TiltError::described(name, "Γ D⁻¹ Γᵀ singular", "finite and invertible")
+        })?;
         let m = &d_inv * gamma.transpose() * s_inv;
+        check_finite(name, &m)?;
         let k = if lambda > 0.0 {
             let k = (DMatrix::identity(n2, n2) - &m * gamma) * &d_inv * lambda;
-            (0..n2)
-                .map(|r| (0..n2).map(|c| k[(r, c)]).collect())
+            check_finite("shortcut matrix K = λ (I − M Γ) D⁻¹", &k)?;
+            k.row_iter()
+                .map(|row| row.iter().copied().collect())
                 .collect()
         } else {
             Vec::new()
@@ -56,45 +71,45 @@ impl Unconstrained {
                 (half_planes(r, settings.thrust_set), cone)
             })
             .collect();
+        let m = m
+            .row_iter()
+            .map(|row| {
+                let mut r = [0.0; 6];
+                for (slot, v) in r.iter_mut().zip(row.iter()) {
+                    *slot = *v;
+                }
+                r
+            })
+            .collect();
         Ok(Self {
-            m: (0..n2)
-                .map(|r| core::array::from_fn(|c| m[(r, c)]))
-                .collect(),
+            m,
             k,
             sets,
-            d,
-            smoothing: lambda,
             x: vec![0.0; n2],
         })
     }
 
     /// The unconstrained optimum if it lies in `C` (strictly, so rounding cannot put it
-    /// outside), with its cost in the program's form `xᵀ D x − 2λ x_prevᵀ x`.
-    pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Option<f64> {
-        for (j, row) in self.m.iter().enumerate() {
-            let mut v = row[0] * u[0]
-                + row[1] * u[1]
-                + row[2] * u[2]
-                + row[3] * u[3]
-                + row[4] * u[4]
-                + row[5] * u[5];
+    /// outside).
+    pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Option<&[f64]> {
+        for (j, (row, x)) in self.m.iter().zip(self.x.iter_mut()).enumerate() {
+            let mut v: f64 = row.iter().zip(u).map(|(a, b)| a * b).sum();
             if let Some(k) = self.k.get(j) {
                 v += k.iter().zip(previous).map(|(a, b)| a * b).sum::<f64>();
             }
-            self.x[j] = v;
+            *x = v;
         }
-        let inside = self.sets.iter().enumerate().all(|(i, (planes, cone))| {
-            let f = [self.x[2 * i], self.x[2 * i + 1]];
-            planes.iter().all(|(a, b)| a[0] * f[0] + a[1] * f[1] < *b)
-                && cone.is_none_or(|fmax| f[0].hypot(f[1]) < fmax)
-        });
-        inside.then(|| {
-            self.x
+        let inside =
+            self.sets
                 .iter()
-                .zip(&self.d)
-                .zip(previous)
-                .map(|((x, d), p)| d * x * x - 2.0 * self.smoothing * p * x)
-                .sum()
-        })
+                .zip(self.x.chunks_exact(2))
+                .all(|((planes, cone), f)| match f {
+                    [fy, fz] => {
+                        planes.iter().all(|(a, b)| a[0] * fy + a[1] * fz < *b)
+                            && cone.is_none_or(|fmax| fy.hypot(*fz) < fmax)
+                    }
+                    _ => false,
+                });
+        inside.then_some(self.x.as_slice())
     }
 }

@@ -164,6 +164,7 @@ pub struct TiltRotorVehicle {
     rotors: Vec<Rotor>,
     gamma: DMatrix<f64>,
     gamma_pinv: DMatrix<f64>,
+    max_wrench: [f64; 6],
 }
 
 fn check_rotor_count(name: &str, n: usize) -> Result<(), TiltError> {
@@ -194,11 +195,8 @@ impl TiltRotorVehicle {
                 "finite (position or kt/kf too large)",
             ));
         }
-        if let Some((r, v)) = largest_wrench(&gamma, &rotors)
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !v.is_finite())
-        {
+        let max_wrench = largest_wrench(&gamma, &rotors);
+        if let Some((r, v)) = max_wrench.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(TiltError::invalid(
                 format!("largest wrench |Γ| T_max, component {r}"),
                 v,
@@ -210,6 +208,7 @@ impl TiltRotorVehicle {
             rotors,
             gamma,
             gamma_pinv,
+            max_wrench,
         })
     }
 
@@ -301,6 +300,12 @@ impl TiltRotorVehicle {
             }
         }
         u
+    }
+
+    /// Per component, a bound on the wrench any thrust vector within the rotors' limits
+    /// produces: `|Γ| T_max`.
+    pub(crate) fn max_wrench(&self) -> &[f64; 6] {
+        &self.max_wrench
     }
 }
 

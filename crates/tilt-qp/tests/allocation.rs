@@ -2,8 +2,8 @@
 
 use proptest::prelude::*;
 use tilt_qp::{
-    Rotor, ThrustSet, TiltAllocate, TiltAllocator, TiltError, TiltPseudoInverse, TiltRelaxed,
-    TiltRotorVehicle, TiltSettings, TiltStatus,
+    Rotor, ThrustSet, TiltAllocate, TiltAllocation, TiltAllocator, TiltError, TiltPseudoInverse,
+    TiltRelaxed, TiltRotorVehicle, TiltSettings, TiltStatus,
 };
 
 fn paper() -> TiltRotorVehicle {
@@ -297,4 +297,51 @@ fn shortcut_equals_the_program() {
         }
     }
     assert!(taken > 0, "the shortcut was never taken");
+}
+
+/// Commands up to `f64::MAX` saturate with finite results within every bound, and a finite
+/// cost (±inf allowed only for the fallback's objective near `f64::MAX`, never NaN).
+#[test]
+fn huge_commands_saturate_with_finite_results() {
+    let vehicle = paper();
+    let big = f64::MAX;
+    for u in [
+        [1e300, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [big, -big, big, 1.0, big, 0.0],
+        [1e20; 6],
+        [0.0, 0.0, -1e30, 0.0, 0.0, 0.0],
+    ] {
+        let mut allocators: Vec<Box<dyn TiltAllocate>> = vec![
+            Box::new(TiltAllocator::new(vehicle.clone(), TiltSettings::default()).unwrap()),
+            Box::new(TiltRelaxed::new(vehicle.clone(), TiltSettings::default()).unwrap()),
+            Box::new(TiltPseudoInverse::new(vehicle.clone())),
+        ];
+        for a in allocators.iter_mut() {
+            let r = a.allocate(&u).unwrap();
+            assert_eq!(r.status, TiltStatus::Saturated, "{u:?}");
+            assert!(!r.cost.is_nan(), "{u:?}");
+            assert!(r.achieved.iter().all(|x| x.is_finite()), "{u:?}");
+            for (rotor, (&w, &e)) in vehicle.rotors().iter().zip(r.omega.iter().zip(&r.tilt)) {
+                assert!(w >= rotor.omega_min && w <= rotor.omega_max && e.abs() <= rotor.tilt_max);
+            }
+        }
+    }
+}
+
+/// A result of the wrong size is resized, never indexed out of bounds; absurd sizes are
+/// capped before allocating.
+#[test]
+fn results_of_any_size_are_filled() {
+    let mut qp = TiltAllocator::new(paper(), TiltSettings::default()).unwrap();
+    for n in [0, 3, 9, usize::MAX] {
+        let mut out = TiltAllocation::new(n);
+        assert!(out.omega.len() <= tilt_qp::MAX_ROTORS);
+        qp.allocate_into(&[0.0, 0.0, 4.9, 0.0, 0.0, 0.0], &mut out)
+            .unwrap();
+        assert_eq!(
+            (out.omega.len(), out.tilt.len(), out.thrust.len()),
+            (6, 6, 6)
+        );
+        assert_eq!(out.status, TiltStatus::Solved);
+    }
 }

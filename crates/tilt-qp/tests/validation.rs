@@ -288,3 +288,26 @@ fn a_polytope_too_coarse_to_hold_the_upright_thrust_is_refused() {
     assert!(TiltAllocator::new(wide, finer).is_ok());
     assert!(TiltAllocator::new(paper(), coarse).is_ok());
 }
+
+/// Settings whose programs could overflow over `C` (so a cost could be NaN) are refused,
+/// naming the bound or the weight.
+#[test]
+fn settings_whose_objective_could_overflow_are_refused() {
+    let default = TiltSettings::default;
+    let (name, value) = refused_settings(default().with_smoothing(1e307));
+    assert_eq!(name, "Problem 2's objective bound Σ (D + 2λ) T_max²");
+    assert_eq!(value, "inf");
+    let (name, value) = refused_settings(default().with_wrench_weights([1e154; 6]));
+    assert_eq!(name, "fallback objective bound ½ tᵀ|P|t + tᵀ|q|");
+    assert_eq!(value, "inf");
+    // W² underflows: the fallback would ignore the command.
+    let mut weights = [1.0; 6];
+    weights[1] = 1e-160;
+    assert_eq!(
+        refused_settings(default().with_wrench_weights(weights)),
+        ("wrench_weights[1]".into(), "1e-160".into())
+    );
+    // D⁻¹ overflows in the closed form.
+    let (name, _) = refused_settings(default().with_rotor_weights(vec![1e-320; 6]));
+    assert!(name.starts_with("shortcut matrix"), "{name}");
+}
