@@ -11,6 +11,14 @@
 //! project's conventions.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// No panics outside tests (unit-test modules allow these): bad input is an error value, a
+// failed solve a status.
+#![deny(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
 // `max(lo).min(hi)` on purpose: unlike `clamp` it maps NaN into range, never out of it.
 #![allow(clippy::manual_clamp)]
 

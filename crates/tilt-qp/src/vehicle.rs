@@ -5,7 +5,8 @@ use nalgebra::{DMatrix, Matrix3, RowVector3, Vector3};
 use crate::error::TiltError;
 
 /// Most rotors a vehicle may have: far above any multicopter, and it keeps `Γ` (6 × 2n) and
-/// the programs small, so that a rotor count from input never reaches an allocation.
+/// the programs small, so that a rotor count from input never reaches an allocation or a
+/// size computation that could overflow.
 pub const MAX_ROTORS: usize = 256;
 
 /// Iteration limit of the SVD of `Γ`: a well-posed layout needs a few dozen (six singular
@@ -359,6 +360,7 @@ fn pseudo_inverse(gamma: &DMatrix<f64>, max_iterations: usize) -> Result<DMatrix
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
