@@ -103,6 +103,50 @@ fn rank_and_parameters_are_checked() {
     ));
 }
 
+/// The property of `producible_commands_are_solved`: the wrench of a thrust vector inside
+/// `C` (from `draws`) is solved exactly, within every bound; `Err` says how it failed.
+fn producible_is_solved(draws: &[(f64, f64)], set: ThrustSet) -> Result<(), String> {
+    let vehicle = paper();
+    let facets = match set {
+        ThrustSet::Polytope { facets } => facets,
+        ThrustSet::Soc => usize::MAX,
+    };
+    let u = vehicle.wrench(&inside(&vehicle, draws, facets));
+    let mut qp = TiltAllocator::new(vehicle, TiltSettings::default().with_thrust_set(set)).unwrap();
+    let r = qp.allocate(&u).unwrap();
+    if (r.status, r.violations) != (TiltStatus::Solved, 0) {
+        return Err(format!("{:?} with {} violations", r.status, r.violations));
+    }
+    let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    if r.achieved
+        .iter()
+        .zip(&u)
+        .any(|(a, b)| (a - b).abs() > 1e-7 * scale)
+    {
+        return Err(format!("{:?} vs {:?}", r.achieved, u));
+    }
+    Ok(())
+}
+
+/// The case proptest once recorded in `allocation.proptest-regressions` (a file it never
+/// replayed: the deterministic config writes and reads none): five rotors at the corner of
+/// a one-chord polytope (full tilt, least thrust), one inside.
+#[test]
+fn regression_corner_rotors_on_a_one_chord_polytope_are_solved() {
+    let draws = [
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.5653242906715875, 0.48957952656991904),
+        (0.0, 0.0),
+    ];
+    assert_eq!(
+        producible_is_solved(&draws, ThrustSet::Polytope { facets: 1 }),
+        Ok(())
+    );
+}
+
 fn sets() -> impl Strategy<Value = ThrustSet> {
     prop_oneof![
         Just(ThrustSet::Soc),
@@ -110,7 +154,8 @@ fn sets() -> impl Strategy<Value = ThrustSet> {
     ]
 }
 
-/// A fixed seed, so every run tests the same cases (CI stays deterministic).
+/// A fixed seed, so every run tests the same cases (CI stays deterministic). No failure
+/// file is written or read: a case that ever fails becomes a named test (`regression_…`).
 fn deterministic(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
@@ -126,17 +171,7 @@ proptest! {
     /// Producible commands are produced exactly, within every bound.
     #[test]
     fn producible_commands_are_solved(draws in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 6), set in sets()) {
-        let vehicle = paper();
-        let facets = match set { ThrustSet::Polytope { facets } => facets, ThrustSet::Soc => usize::MAX };
-        let u = vehicle.wrench(&inside(&vehicle, &draws, facets));
-        let mut qp = TiltAllocator::new(vehicle.clone(), TiltSettings::default().with_thrust_set(set)).unwrap();
-        let r = qp.allocate(&u).unwrap();
-        prop_assert_eq!(r.status, TiltStatus::Solved);
-        prop_assert_eq!(r.violations, 0);
-        let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        for k in 0..6 {
-            prop_assert!((r.achieved[k] - u[k]).abs() <= 1e-7 * scale, "{:?} vs {:?}", r.achieved, u);
-        }
+        prop_assert_eq!(producible_is_solved(&draws, set), Ok(()));
     }
 
     /// Any command, producible or not, gives speeds and tilts within bounds and a status.
