@@ -79,7 +79,7 @@ pub struct TiltAllocation {
     ///   less `λ |x_prev|²`;
     /// - [`TiltAllocator`] when its fallback ran, and [`TiltRelaxed`]: `½ xᵀ P x + qᵀ x`,
     ///   i.e. `|W (Γ x − u)|² + ρ Σ w_i |f_i|² + λ |x − x_prev|²` less `|W u|² + λ |x_prev|²`
-    ///   (negative when saturated; ±inf only if a command near `f64::MAX` overflows it);
+    ///   (±inf only if a command near `f64::MAX` overflows it);
     /// - the pseudo-inverse ([`TiltPseudoInverse`]): 0.
     ///
     /// Never NaN.
@@ -120,13 +120,10 @@ impl TiltAllocation {
             .iter_mut()
             .zip(self.tilt.iter_mut())
             .zip(self.thrust.iter_mut());
-        for ((rotor, f), ((omega, tilt), thrust)) in
-            vehicle.rotors().iter().zip(x.chunks_exact(2)).zip(outputs)
+        let (pairs, _) = x.as_chunks::<2>();
+        for ((rotor, f), ((omega, tilt), thrust)) in vehicle.rotors().iter().zip(pairs).zip(outputs)
         {
-            let (raw_omega, raw_tilt) = match f {
-                [fy, fz] => speed_and_tilt(rotor, [*fy, *fz]),
-                _ => (f64::NAN, f64::NAN),
-            };
+            let (raw_omega, raw_tilt) = speed_and_tilt(rotor, *f);
             self.violations += violations(rotor, raw_omega, raw_tilt);
             (*omega, *tilt, *thrust) = clip(rotor, raw_omega, raw_tilt);
         }

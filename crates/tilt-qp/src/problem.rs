@@ -133,27 +133,24 @@ fn thrust_set_rows(
 ) {
     let mut row = start;
     let mut linear = 0;
-    for (pair, rotor) in columns.chunks_exact_mut(2).zip(vehicle.rotors()) {
-        if let [fy, fz] = pair {
-            for (a, bound) in half_planes(rotor, set) {
-                fy.push((row, a[0]));
-                fz.push((row, a[1]));
-                b.push(bound);
-                row += 1;
-                linear += 1;
-            }
+    let (pairs, _) = columns.as_chunks_mut::<2>();
+    for ([fy, fz], rotor) in pairs.iter_mut().zip(vehicle.rotors()) {
+        for (a, bound) in half_planes(rotor, set) {
+            fy.push((row, a[0]));
+            fz.push((row, a[1]));
+            b.push(bound);
+            row += 1;
+            linear += 1;
         }
     }
     cones.push(SupportedConeT::NonnegativeConeT(linear));
     if set == ThrustSet::Soc {
-        for (pair, rotor) in columns.chunks_exact_mut(2).zip(vehicle.rotors()) {
-            if let [fy, fz] = pair {
-                fy.push((row + 1, -1.0));
-                fz.push((row + 2, -1.0));
-                b.extend([rotor.thrust_max(), 0.0, 0.0]);
-                cones.push(SupportedConeT::SecondOrderConeT(3));
-                row += 3;
-            }
+        for ([fy, fz], rotor) in pairs.iter_mut().zip(vehicle.rotors()) {
+            fy.push((row + 1, -1.0));
+            fz.push((row + 2, -1.0));
+            b.extend([rotor.thrust_max(), 0.0, 0.0]);
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+            row += 3;
         }
     }
 }

@@ -99,17 +99,15 @@ impl Unconstrained {
             }
             *x = v;
         }
-        let inside =
-            self.sets
-                .iter()
-                .zip(self.x.chunks_exact(2))
-                .all(|((planes, cone), f)| match f {
-                    [fy, fz] => {
-                        planes.iter().all(|(a, b)| a[0] * fy + a[1] * fz < *b)
-                            && cone.is_none_or(|fmax| fy.hypot(*fz) < fmax)
-                    }
-                    _ => false,
-                });
+        let (pairs, _) = self.x.as_chunks::<2>();
+        let inside = self
+            .sets
+            .iter()
+            .zip(pairs)
+            .all(|((planes, cone), [fy, fz])| {
+                planes.iter().all(|(a, b)| a[0] * fy + a[1] * fz < *b)
+                    && cone.is_none_or(|fmax| fy.hypot(*fz) < fmax)
+            });
         inside.then_some(self.x.as_slice())
     }
 }
