@@ -91,7 +91,8 @@ impl TiltSettings {
             .collect()
     }
 
-    /// Checks every value against `vehicle`; each error names the value.
+    /// Checks every value against `vehicle`; each error names the value. Building an
+    /// allocator also refuses programs whose objective could overflow over `C`.
     pub fn validate(&self, vehicle: &TiltRotorVehicle) -> Result<(), TiltError> {
         let n = vehicle.len();
         let positive = |x: f64| x.is_finite() && x > 0.0;
