@@ -3,7 +3,12 @@
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder};
 
 use crate::error::TiltError;
-use crate::sets::ThrustSet;
+use crate::sets::{chords_hold_upright, ThrustSet};
+use crate::vehicle::TiltRotorVehicle;
+
+/// Most chords of a polytope set: far more than any accuracy needs, and it bounds the
+/// program's size.
+const MAX_FACETS: usize = 1024;
 
 /// Everything an allocator can be told; `TiltSettings::default()` is the paper's set-up with
 /// the exact cone.
@@ -86,47 +91,98 @@ impl TiltSettings {
             .collect()
     }
 
-    /// Checks every value against a vehicle of `n` rotors.
-    pub fn validate(&self, n: usize) -> Result<(), TiltError> {
+    /// Checks every value against `vehicle`; each error names the value. Building an
+    /// allocator also refuses programs whose objective could overflow over `C`.
+    pub fn validate(&self, vehicle: &TiltRotorVehicle) -> Result<(), TiltError> {
+        let n = vehicle.len();
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if let ThrustSet::Polytope { facets } = self.thrust_set {
-            if !(1..=1024).contains(&facets) {
-                return Err(TiltError::invalid("facets", "an integer in [1, 1024]"));
+            if !(1..=MAX_FACETS).contains(&facets) {
+                return Err(TiltError::invalid(
+                    "facets",
+                    facets,
+                    "an integer in [1, 1024]",
+                ));
+            }
+            // The allocators start from the upright thrust.
+            if !vehicle
+                .rotors()
+                .iter()
+                .all(|r| chords_hold_upright(r, facets))
+            {
+                return Err(TiltError::invalid(
+                    "facets",
+                    facets,
+                    "enough for every C_i to hold the upright thrust (0, kf omega_min²) strictly",
+                ));
             }
         }
         if !(self.rotor_weights.is_empty() || self.rotor_weights.len() == n) {
-            return Err(TiltError::invalid("rotor_weights", "one weight per rotor"));
+            return Err(TiltError::described(
+                "rotor_weights",
+                format!("{} weights for {n} rotors", self.rotor_weights.len()),
+                "one weight per rotor, or none",
+            ));
         }
-        if !self.rotor_weights.iter().all(|&w| positive(w)) {
-            return Err(TiltError::invalid("rotor_weights", "finite and > 0"));
+        if let Some((i, &w)) = self
+            .rotor_weights
+            .iter()
+            .enumerate()
+            .find(|(_, &w)| !positive(w))
+        {
+            return Err(TiltError::invalid(
+                format!("rotor_weights[{i}]"),
+                w,
+                "finite and > 0",
+            ));
         }
         if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
-            return Err(TiltError::invalid("smoothing", "finite and >= 0"));
-        }
-        if !self.wrench_weights.iter().all(|&w| positive(w)) {
             return Err(TiltError::invalid(
-                "wrench_weights",
-                "six finite values > 0",
+                "smoothing",
+                self.smoothing,
+                "finite and >= 0",
+            ));
+        }
+        if let Some((k, &w)) = self
+            .wrench_weights
+            .iter()
+            .enumerate()
+            .find(|(_, &w)| !(w > 0.0 && (w * w).is_normal()))
+        {
+            // The fallback weighs by W²: a square that overflows or underflows would
+            // drop or swamp the command.
+            return Err(TiltError::invalid(
+                format!("wrench_weights[{k}]"),
+                w,
+                "> 0 with a finite, normal square (about 1.5e-154 to 1.3e154)",
             ));
         }
         if !positive(self.regularization) {
-            return Err(TiltError::invalid("regularization", "finite and > 0"));
+            return Err(TiltError::invalid(
+                "regularization",
+                self.regularization,
+                "finite and > 0",
+            ));
         }
         if self.max_iter == 0 {
-            return Err(TiltError::invalid("max_iter", ">= 1"));
+            return Err(TiltError::invalid("max_iter", self.max_iter, ">= 1"));
         }
         if !(positive(self.tolerance) && self.tolerance < 1.0) {
-            return Err(TiltError::invalid("tolerance", "in (0, 1)"));
+            return Err(TiltError::invalid("tolerance", self.tolerance, "in (0, 1)"));
         }
         if self.time_limit.is_nan() || self.time_limit <= 0.0 {
-            return Err(TiltError::invalid("time_limit", "> 0 (inf for none)"));
+            return Err(TiltError::invalid(
+                "time_limit",
+                self.time_limit,
+                "> 0 (inf for none)",
+            ));
         }
         Ok(())
     }
 
     /// Clarabel's settings: presolve off so that `b` and `q` can be updated in place;
     /// refinement as asked.
-    pub(crate) fn clarabel(&self) -> DefaultSettings<f64> {
+    pub(crate) fn clarabel(&self) -> Result<DefaultSettings<f64>, TiltError> {
         DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
@@ -137,6 +193,6 @@ impl TiltSettings {
             .tol_gap_rel(self.tolerance)
             .tol_feas(self.tolerance)
             .build()
-            .unwrap_or_default()
+            .map_err(|e| TiltError::Setup(format!("Clarabel settings: {e}")))
     }
 }

@@ -2,12 +2,12 @@
 
 use proptest::prelude::*;
 use tilt_qp::{
-    Rotor, ThrustSet, TiltAllocate, TiltAllocator, TiltError, TiltPseudoInverse, TiltRelaxed,
-    TiltRotorVehicle, TiltSettings, TiltStatus,
+    Rotor, ThrustSet, TiltAllocate, TiltAllocation, TiltAllocator, TiltError, TiltPseudoInverse,
+    TiltRelaxed, TiltRotorVehicle, TiltSettings, TiltStatus,
 };
 
 fn paper() -> TiltRotorVehicle {
-    TiltRotorVehicle::nery_bezerra_santos()
+    TiltRotorVehicle::nery_bezerra_santos().unwrap()
 }
 
 /// A thrust vector inside every rotor's convex set `C_i` with `facets` chords (`usize::MAX`
@@ -103,6 +103,50 @@ fn rank_and_parameters_are_checked() {
     ));
 }
 
+/// The property of `producible_commands_are_solved`: the wrench of a thrust vector inside
+/// `C` (from `draws`) is solved exactly, within every bound; `Err` says how it failed.
+fn producible_is_solved(draws: &[(f64, f64)], set: ThrustSet) -> Result<(), String> {
+    let vehicle = paper();
+    let facets = match set {
+        ThrustSet::Polytope { facets } => facets,
+        ThrustSet::Soc => usize::MAX,
+    };
+    let u = vehicle.wrench(&inside(&vehicle, draws, facets));
+    let mut qp = TiltAllocator::new(vehicle, TiltSettings::default().with_thrust_set(set)).unwrap();
+    let r = qp.allocate(&u).unwrap();
+    if (r.status, r.violations) != (TiltStatus::Solved, 0) {
+        return Err(format!("{:?} with {} violations", r.status, r.violations));
+    }
+    let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    if r.achieved
+        .iter()
+        .zip(&u)
+        .any(|(a, b)| (a - b).abs() > 1e-7 * scale)
+    {
+        return Err(format!("{:?} vs {:?}", r.achieved, u));
+    }
+    Ok(())
+}
+
+/// The case proptest once recorded in `allocation.proptest-regressions` (a file it never
+/// replayed: the deterministic config writes and reads none): five rotors at the corner of
+/// a one-chord polytope (full tilt, least thrust), one inside.
+#[test]
+fn regression_corner_rotors_on_a_one_chord_polytope_are_solved() {
+    let draws = [
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.0, 0.0),
+        (0.5653242906715875, 0.48957952656991904),
+        (0.0, 0.0),
+    ];
+    assert_eq!(
+        producible_is_solved(&draws, ThrustSet::Polytope { facets: 1 }),
+        Ok(())
+    );
+}
+
 fn sets() -> impl Strategy<Value = ThrustSet> {
     prop_oneof![
         Just(ThrustSet::Soc),
@@ -110,7 +154,8 @@ fn sets() -> impl Strategy<Value = ThrustSet> {
     ]
 }
 
-/// A fixed seed, so every run tests the same cases (CI stays deterministic).
+/// A fixed seed, so every run tests the same cases (CI stays deterministic). No failure
+/// file is written or read: a case that ever fails becomes a named test (`regression_…`).
 fn deterministic(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
@@ -126,17 +171,7 @@ proptest! {
     /// Producible commands are produced exactly, within every bound.
     #[test]
     fn producible_commands_are_solved(draws in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 6), set in sets()) {
-        let vehicle = paper();
-        let facets = match set { ThrustSet::Polytope { facets } => facets, ThrustSet::Soc => usize::MAX };
-        let u = vehicle.wrench(&inside(&vehicle, &draws, facets));
-        let mut qp = TiltAllocator::new(vehicle.clone(), TiltSettings::default().with_thrust_set(set)).unwrap();
-        let r = qp.allocate(&u).unwrap();
-        prop_assert_eq!(r.status, TiltStatus::Solved);
-        prop_assert_eq!(r.violations, 0);
-        let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        for k in 0..6 {
-            prop_assert!((r.achieved[k] - u[k]).abs() <= 1e-7 * scale, "{:?} vs {:?}", r.achieved, u);
-        }
+        prop_assert_eq!(producible_is_solved(&draws, set), Ok(()));
     }
 
     /// Any command, producible or not, gives speeds and tilts within bounds and a status.
@@ -297,4 +332,51 @@ fn shortcut_equals_the_program() {
         }
     }
     assert!(taken > 0, "the shortcut was never taken");
+}
+
+/// Commands up to `f64::MAX` saturate with finite results within every bound, and a finite
+/// cost (±inf allowed only for the fallback's objective near `f64::MAX`, never NaN).
+#[test]
+fn huge_commands_saturate_with_finite_results() {
+    let vehicle = paper();
+    let big = f64::MAX;
+    for u in [
+        [1e300, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [big, -big, big, 1.0, big, 0.0],
+        [1e20; 6],
+        [0.0, 0.0, -1e30, 0.0, 0.0, 0.0],
+    ] {
+        let mut allocators: Vec<Box<dyn TiltAllocate>> = vec![
+            Box::new(TiltAllocator::new(vehicle.clone(), TiltSettings::default()).unwrap()),
+            Box::new(TiltRelaxed::new(vehicle.clone(), TiltSettings::default()).unwrap()),
+            Box::new(TiltPseudoInverse::new(vehicle.clone())),
+        ];
+        for a in allocators.iter_mut() {
+            let r = a.allocate(&u).unwrap();
+            assert_eq!(r.status, TiltStatus::Saturated, "{u:?}");
+            assert!(!r.cost.is_nan(), "{u:?}");
+            assert!(r.achieved.iter().all(|x| x.is_finite()), "{u:?}");
+            for (rotor, (&w, &e)) in vehicle.rotors().iter().zip(r.omega.iter().zip(&r.tilt)) {
+                assert!(w >= rotor.omega_min && w <= rotor.omega_max && e.abs() <= rotor.tilt_max);
+            }
+        }
+    }
+}
+
+/// A result of the wrong size is resized, never indexed out of bounds; absurd sizes are
+/// capped before allocating.
+#[test]
+fn results_of_any_size_are_filled() {
+    let mut qp = TiltAllocator::new(paper(), TiltSettings::default()).unwrap();
+    for n in [0, 3, 9, usize::MAX] {
+        let mut out = TiltAllocation::new(n);
+        assert!(out.omega.len() <= tilt_qp::MAX_ROTORS);
+        qp.allocate_into(&[0.0, 0.0, 4.9, 0.0, 0.0, 0.0], &mut out)
+            .unwrap();
+        assert_eq!(
+            (out.omega.len(), out.tilt.len(), out.thrust.len()),
+            (6, 6, 6)
+        );
+        assert_eq!(out.status, TiltStatus::Solved);
+    }
 }
