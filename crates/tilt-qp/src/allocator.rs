@@ -38,6 +38,19 @@ impl TiltStatus {
         }
     }
 
+    /// The status named `name` (the inverse of [`name`](Self::name)).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            Self::Solved,
+            Self::Saturated,
+            Self::MaxIterations,
+            Self::MaxTime,
+            Self::NumericalError,
+        ]
+        .into_iter()
+        .find(|s| s.name() == name)
+    }
+
     fn failure(status: SolverStatus) -> Self {
         match status {
             SolverStatus::MaxIterations => Self::MaxIterations,

@@ -73,8 +73,18 @@ impl Rotor {
         self.kt / self.kf
     }
 
+    /// Checks every value and derived quantity of this rotor alone (what
+    /// [`TiltRotorVehicle::new`] checks of each rotor); errors name the bare parameter.
+    pub fn check(&self) -> Result<(), TiltError> {
+        self.validate_as("")
+    }
+
     fn validate(&self, i: usize) -> Result<(), TiltError> {
-        let name = |p: &str| format!("rotors[{i}].{p}");
+        self.validate_as(&format!("rotors[{i}]."))
+    }
+
+    fn validate_as(&self, prefix: &str) -> Result<(), TiltError> {
+        let name = |p: &str| format!("{prefix}{p}");
         if !self.position.iter().all(|x| x.is_finite()) {
             return Err(TiltError::invalid(
                 name("position"),
