@@ -1,5 +1,6 @@
 """Type stubs of the compiled extension `alloc._alloc`."""
 
+from collections.abc import Sequence
 from typing import Literal, final
 
 import numpy as np
@@ -8,6 +9,7 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "CCA",
+    "MAX_ROTORS",
     "WCA",
     "AllocError",
     "Allocation",
@@ -24,9 +26,13 @@ __all__ = [
     "TiltPseudoInverse",
     "TiltRelaxed",
     "TiltRotorVehicle",
+    "WcaPlan",
     "__version__",
     "reachable",
 ]
+
+#: The most rotors a TiltRotorVehicle may have.
+MAX_ROTORS: int
 
 _Float = np.float64
 _ArrayLike = npt.ArrayLike
@@ -76,6 +82,8 @@ class Hexacopter:
     def allocation_matrix(self) -> npt.NDArray[_Float]:
         """`A`, shape (4, 6): `[T, L, M, N] = A Ω`."""
     def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
 
 @final
 class Allocation:
@@ -96,6 +104,20 @@ class Allocation:
     @property
     def saturated(self) -> bool:
         """Whether the command was reduced to what the method can produce."""
+
+@final
+class WcaPlan:
+    """What WCA decides for a command before mixing."""
+
+    @property
+    def weights(self) -> npt.NDArray[_Float]:
+        """The weights `[a, b, c]`, shape (3,)."""
+    @property
+    def command(self) -> npt.NDArray[_Float]:
+        """The command `[T, L, M, N]` WCA produces, shape (4,)."""
+    @property
+    def reduced(self) -> bool:
+        """Whether thrust clamping, torque scaling or yaw limiting acted."""
 
 @final
 class BatchAllocation:
@@ -125,8 +147,8 @@ class WCA:
     def __new__(
         cls,
         vehicle: Hexacopter,
-        yaw_reserve: float | None = None,
-        mode: Literal["interpolated", "edge"] | None = None,
+        yaw_reserve: float = 0.0,
+        mode: Literal["interpolated", "edge"] = "interpolated",
     ) -> WCA: ...
     @property
     def vehicle(self) -> Hexacopter: ...
@@ -141,12 +163,15 @@ class WCA:
     @property
     def thrust_max(self) -> float:
         """`T̄_max`, N."""
+    def plan(self, command: _ArrayLike) -> WcaPlan:
+        """Weights and produced command before mixing."""
     def allocate(self, command: _ArrayLike) -> Allocation: ...
     def allocate_batch(
         self, commands: _ArrayLike, out: BatchAllocation | None = None
     ) -> BatchAllocation:
         """One row per command; with `out` (a result of as many rows) its arrays are
         overwritten in place and it is returned, so repeated batches allocate nothing."""
+    def __getnewargs_ex__(self) -> tuple[tuple[Hexacopter], dict[str, object]]: ...
 
 @final
 class CCA:
@@ -161,6 +186,7 @@ class CCA:
     ) -> BatchAllocation:
         """One row per command; with `out` (a result of as many rows) its arrays are
         overwritten in place and it is returned, so repeated batches allocate nothing."""
+    def __getnewargs__(self) -> tuple[Hexacopter]: ...
 
 @final
 class Reachable:
@@ -187,7 +213,7 @@ class Reachable:
     def cca_vertices(self) -> npt.NDArray[_Float]:
         """Shape (6, 2): `(L, M)` in N·m, counter-clockwise from +L."""
 
-def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = None) -> Reachable:
+def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float = 0.0) -> Reachable:
     """Reachable sets of WCA and CCA at `thrust` (0 outside `[T̄_min, T̄_max]`)."""
 
 _ThrustSet = Literal["soc", "polytope"]
@@ -226,12 +252,14 @@ class Rotor:
     @property
     def tilt_max(self) -> float: ...
     def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[list[float]], dict[str, object]]: ...
 
 @final
 class TiltRotorVehicle:
     """A fully actuated multicopter with n one-axis vectoring rotors."""
 
-    def __new__(cls, rotors: list[Rotor]) -> TiltRotorVehicle: ...
+    def __new__(cls, rotors: Sequence[Rotor]) -> TiltRotorVehicle: ...
     @staticmethod
     def regular(
         n: int,
@@ -253,6 +281,8 @@ class TiltRotorVehicle:
     def effectiveness_matrix(self) -> npt.NDArray[_Float]:
         """`Γ`, shape (6, 2n): `[f; τ] = Γ x`, x = (f_y, f_z) per rotor in rotor axes."""
     def __len__(self) -> int: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __getnewargs__(self) -> tuple[list[Rotor]]: ...
 
 @final
 class TiltAllocation:
@@ -312,9 +342,9 @@ class TiltAllocator:
         thrust_set: _ThrustSet = "soc",
         facets: int = 8,
         *,
-        rotor_weights: list[float] | None = None,
+        rotor_weights: _ArrayLike | None = None,
         smoothing: float = 0.0,
-        wrench_weights: list[float] | None = None,
+        wrench_weights: _ArrayLike | None = None,
         regularization: float = 1e-6,
         max_iter: int = 100,
         tolerance: float = 1e-8,
@@ -328,6 +358,7 @@ class TiltAllocator:
     def vehicle(self) -> TiltRotorVehicle: ...
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
     def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
 class TiltRelaxed:
@@ -339,9 +370,9 @@ class TiltRelaxed:
         thrust_set: _ThrustSet = "soc",
         facets: int = 8,
         *,
-        rotor_weights: list[float] | None = None,
+        rotor_weights: _ArrayLike | None = None,
         smoothing: float = 0.0,
-        wrench_weights: list[float] | None = None,
+        wrench_weights: _ArrayLike | None = None,
         regularization: float = 1e-6,
         max_iter: int = 100,
         tolerance: float = 1e-8,
@@ -355,6 +386,7 @@ class TiltRelaxed:
     def vehicle(self) -> TiltRotorVehicle: ...
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
     def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
 class TiltPseudoInverse:
@@ -365,3 +397,4 @@ class TiltPseudoInverse:
     def vehicle(self) -> TiltRotorVehicle: ...
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
     def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def __getnewargs__(self) -> tuple[TiltRotorVehicle]: ...

@@ -1,21 +1,33 @@
 //! Planar hexacopter: `Hexacopter`, `WCA`, `CCA`, their results and `reachable`.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
+use numpy::{PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
-use wca_core::{Allocation, Allocator, BatchOutput, Cca, Hexacopter, Reachable, Wca, WcaMode};
+use pyo3::types::{PyDict, PyTuple};
+use wca_core::{Allocation, Allocator, Cca, Hexacopter, Reachable, Wca, WcaMode, WcaPlan};
 
-use crate::convert::{command, commands, real};
-use crate::errors::{to_py, InvalidInputError, InvalidParameterError};
+use crate::args::{choice, command, instance, real, real_or};
+use crate::batch::{allocate_batch, PyBatchAllocation};
+use crate::errors::{guarded, Result};
+use crate::hashing::hash_floats;
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
-/// Batches from this many rows are split over threads, in chunks of `PARALLEL_CHUNK`
-/// (see BENCHMARKS.md for where the split starts to pay).
-const PARALLEL_ROWS: usize = 1 << 14;
-const PARALLEL_CHUNK: usize = 1 << 13;
 
+/// A planar hexacopter (Fig. 1 of the WCA paper): six rotors on a circle of radius `arm`,
+/// rotor 1 on the nose (+x) arm, spins alternating (docs/conventions.md).
+///
+/// mu: thrust coefficient, N/(rad/s)²; kappa: reactive-torque coefficient, N·m/(rad/s)²;
+/// arm: m; omega_min < omega_max: rotor speed limits, rad/s. Every value must be finite and
+/// positive, and the derived quantities (ω², T_min, T_max, μ/κ, T·arm) within
+/// [1e-150, 1e150]; otherwise InvalidParameterError names the offending one.
+/// Immutable, hashable, picklable.
+///
+/// >>> hexa = Hexacopter(mu=1.55899e-5, kappa=2.62212e-7, arm=0.277,
+/// ...                   omega_min=209.4395, omega_max=837.758)
+/// >>> hexa == Hexacopter.ducard_hua_2023()
+/// True
 #[pyclass(frozen, eq, name = "Hexacopter", module = "alloc._alloc")]
 #[derive(Clone, PartialEq)]
-pub(crate) struct PyHexacopter(Hexacopter);
+pub(crate) struct PyHexacopter(pub(crate) Hexacopter);
 
 #[pymethods]
 impl PyHexacopter {
@@ -27,62 +39,91 @@ impl PyHexacopter {
         arm: &Bound<'_, PyAny>,
         omega_min: &Bound<'_, PyAny>,
         omega_max: &Bound<'_, PyAny>,
-    ) -> PyResult<Self> {
-        Hexacopter::new(
+    ) -> Result<Self> {
+        Ok(Self(Hexacopter::new(
             real(mu, "mu")?,
             real(kappa, "kappa")?,
             real(arm, "arm")?,
             real(omega_min, "omega_min")?,
             real(omega_max, "omega_max")?,
-        )
-        .map(Self)
-        .map_err(to_py)
+        )?))
     }
 
+    /// The vehicle of Table 1 of the WCA paper (2.8 kg, arm 0.277 m).
     #[staticmethod]
     fn ducard_hua_2023() -> Self {
         Self(Hexacopter::ducard_hua_2023())
     }
 
+    /// Thrust coefficient μ, N/(rad/s)².
     #[getter]
     fn mu(&self) -> f64 {
         self.0.mu()
     }
+    /// Reactive-torque coefficient κ, N·m/(rad/s)².
     #[getter]
     fn kappa(&self) -> f64 {
         self.0.kappa()
     }
+    /// Arm length l, m.
     #[getter]
     fn arm(&self) -> f64 {
         self.0.arm()
     }
+    /// Least rotor speed, rad/s.
     #[getter]
     fn omega_min(&self) -> f64 {
         self.0.omega_min()
     }
+    /// Largest rotor speed, rad/s.
     #[getter]
     fn omega_max(&self) -> f64 {
         self.0.omega_max()
     }
+    /// T_min = 6 μ ω_min², N.
     #[getter]
     fn thrust_min(&self) -> f64 {
         self.0.thrust_min()
     }
+    /// T_max = 6 μ ω_max², N.
     #[getter]
     fn thrust_max(&self) -> f64 {
         self.0.thrust_max()
     }
+    /// The largest producible yaw torque, eq. (8): κ/(2μ) (T_max − T_min), N·m.
     #[getter]
     fn yaw_torque_max(&self) -> f64 {
         self.0.yaw_torque_max()
     }
+    /// The allocation matrix A, shape (4, 6): [T, L, M, N] = A Ω, Ω = ω² (eq. 6).
     #[getter]
     fn allocation_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let a = self.0.allocation_matrix();
         PyArray2::from_owned_array(
             py,
-            numpy::ndarray::Array2::from_shape_fn((4, 6), |(r, c)| a[r][c]),
+            numpy::ndarray::Array2::from_shape_fn((4, 6), |(r, c)| {
+                a.get(r).and_then(|row| row.get(c)).copied().unwrap_or(0.0)
+            }),
         )
+    }
+
+    fn __hash__(&self) -> u64 {
+        let h = &self.0;
+        hash_floats(&[h.mu(), h.kappa(), h.arm(), h.omega_min(), h.omega_max()])
+    }
+
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let h = &self.0;
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("mu", h.mu())?;
+        kwargs.set_item("kappa", h.kappa())?;
+        kwargs.set_item("arm", h.arm())?;
+        kwargs.set_item("omega_min", h.omega_min())?;
+        kwargs.set_item("omega_max", h.omega_max())?;
+        Ok((PyTuple::empty(py), kwargs))
     }
 
     fn __repr__(&self) -> String {
@@ -98,31 +139,50 @@ impl PyHexacopter {
     }
 }
 
-/// One allocation; arrays are made on access.
+/// One allocation (WCA or CCA); arrays are made on access. Picklable.
+///
+/// omega: rotor speeds ω, rad/s, within [omega_min, omega_max]; omega_sq: Ω = ω²;
+/// achieved: the wrench [T, L, M, N] = A Ω these speeds produce; weights: [a, b, c] of
+/// eq. (18) (1/3 each for CCA); saturated: the command could not be produced as asked
+/// (WCA: thrust clamped, torque scaled or yaw limited; CCA: a rotor speed clipped).
 #[pyclass(frozen, name = "Allocation", module = "alloc._alloc")]
 pub(crate) struct PyAllocation(Allocation);
 
 #[pymethods]
 impl PyAllocation {
+    /// Rotor speeds ω, rad/s, shape (6,).
     #[getter]
     fn omega<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.omega.to_pyarray(py)
     }
+    /// Squared rotor speeds Ω = ω², shape (6,).
     #[getter]
     fn omega_sq<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.omega_sq.to_pyarray(py)
     }
+    /// The wrench [T, L, M, N] = A Ω produced, shape (4,).
     #[getter]
     fn achieved<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.achieved.to_pyarray(py)
     }
+    /// The weights [a, b, c] of eq. (18), shape (3,).
     #[getter]
     fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.weights.to_pyarray(py)
     }
+    /// Whether the command was reduced (see the class docstring).
     #[getter]
     fn saturated(&self) -> bool {
         self.0.saturated
+    }
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let r = &self.0;
+        let rebuild = py.import("alloc._alloc")?.getattr("_allocation")?;
+        let state = (r.omega, r.omega_sq, r.achieved, r.weights, r.saturated);
+        Ok((rebuild, state.into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         let r = &self.0;
@@ -136,188 +196,174 @@ impl PyAllocation {
     }
 }
 
-/// A batch of allocations, one row per command.
-#[pyclass(frozen, name = "BatchAllocation", module = "alloc._alloc")]
-pub(crate) struct PyBatchAllocation {
-    #[pyo3(get)]
-    omega: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    omega_sq: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    achieved: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    weights: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    saturated: Py<PyArray1<bool>>,
-    rows: usize,
-}
+/// What WCA decides for a command before mixing (`WCA.plan`).
+#[pyclass(frozen, name = "WcaPlan", module = "alloc._alloc")]
+pub(crate) struct PyWcaPlan(WcaPlan);
 
 #[pymethods]
-impl PyBatchAllocation {
-    fn __len__(&self) -> usize {
-        self.rows
+impl PyWcaPlan {
+    /// The weights [a, b, c], shape (3,).
+    #[getter]
+    fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.0.weights.to_pyarray(py)
+    }
+    /// The command [T, L, M, N] WCA produces, shape (4,).
+    #[getter]
+    fn command<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.0.command.to_pyarray(py)
+    }
+    /// Whether thrust clamping, torque scaling or yaw limiting changed the command.
+    #[getter]
+    fn reduced(&self) -> bool {
+        self.0.reduced
     }
     fn __repr__(&self) -> String {
-        format!("BatchAllocation(rows={})", self.rows)
+        let p = &self.0;
+        format!(
+            "WcaPlan(weights={:?}, command={:?}, reduced={})",
+            p.weights,
+            p.command,
+            if p.reduced { "True" } else { "False" }
+        )
     }
 }
 
-fn allocate_one(allocator: &impl Allocator, ob: &Bound<'_, PyAny>) -> PyResult<PyAllocation> {
-    let v = command::<4>(ob, COMMAND_LAYOUT)?;
-    allocator.allocate(v).map(PyAllocation).map_err(to_py)
-}
-
-impl PyBatchAllocation {
-    fn zeros(py: Python<'_>, rows: usize) -> Self {
-        Self {
-            omega: PyArray2::<f64>::zeros(py, [rows, 6], false).unbind(),
-            omega_sq: PyArray2::<f64>::zeros(py, [rows, 6], false).unbind(),
-            achieved: PyArray2::<f64>::zeros(py, [rows, 4], false).unbind(),
-            weights: PyArray2::<f64>::zeros(py, [rows, 3], false).unbind(),
-            saturated: PyArray1::<bool>::from_vec(py, vec![false; rows]).unbind(),
-            rows,
-        }
-    }
-}
-
-fn allocate_many(
-    allocator: &(impl Allocator + Sync),
-    ob: &Bound<'_, PyAny>,
-    out: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Py<PyBatchAllocation>> {
-    let py = ob.py();
-    let input = commands::<4>(ob, COMMAND_LAYOUT)?;
-    let rows = input.shape()[0];
-    let out = out
-        .map(|o| {
-            o.cast::<PyBatchAllocation>().cloned().map_err(|_| {
-                InvalidInputError::new_err(
-                    "out must be a BatchAllocation returned by allocate_batch",
-                )
-            })
-        })
-        .transpose()?;
-    let target = match out {
-        None => Py::new(py, PyBatchAllocation::zeros(py, rows))?,
-        Some(o) if o.get().rows == rows => o.unbind(),
-        Some(o) => {
-            return Err(InvalidInputError::new_err(format!(
-                "out holds {} rows, the commands {rows}",
-                o.get().rows
-            )))
-        }
-    };
-    let b = target.get();
-    let shared = |_| InvalidInputError::new_err("out must not share memory with the commands");
-    let (omega, omega_sq, achieved, weights, saturated) = (
-        b.omega.bind(py),
-        b.omega_sq.bind(py),
-        b.achieved.bind(py),
-        b.weights.bind(py),
-        b.saturated.bind(py),
-    );
-    let (mut w_omega, mut w_omega_sq, mut w_achieved, mut w_weights, mut w_saturated) = (
-        omega.try_readwrite().map_err(shared)?,
-        omega_sq.try_readwrite().map_err(shared)?,
-        achieved.try_readwrite().map_err(shared)?,
-        weights.try_readwrite().map_err(shared)?,
-        saturated.try_readwrite().map_err(shared)?,
-    );
-    let slices = (
-        input.as_slice()?,
-        w_omega.as_slice_mut()?,
-        w_omega_sq.as_slice_mut()?,
-        w_achieved.as_slice_mut()?,
-        w_weights.as_slice_mut()?,
-        w_saturated.as_slice_mut()?,
-    );
-    py.detach(|| {
-        let (cmds, o, osq, ach, w, sat) = slices;
-        let out = BatchOutput {
-            omega: o.as_chunks_mut().0,
-            omega_sq: osq.as_chunks_mut().0,
-            achieved: ach.as_chunks_mut().0,
-            weights: w.as_chunks_mut().0,
-            saturated: sat,
-        };
-        let cmds = cmds.as_chunks().0;
-        if cmds.len() >= PARALLEL_ROWS {
-            wca_core::allocate_batch_parallel(allocator, cmds, out, PARALLEL_CHUNK)
-        } else {
-            allocator.allocate_batch(cmds, out)
-        }
+/// Unpickles an `Allocation`.
+#[pyfunction]
+fn _allocation(
+    omega: [f64; 6],
+    omega_sq: [f64; 6],
+    achieved: [f64; 4],
+    weights: [f64; 3],
+    saturated: bool,
+) -> PyAllocation {
+    PyAllocation(Allocation {
+        omega,
+        omega_sq,
+        achieved,
+        weights,
+        saturated,
     })
-    .map_err(to_py)?;
-    Ok(target)
 }
 
+fn allocate_one(allocator: &impl Allocator, ob: &Bound<'_, PyAny>) -> Result<PyAllocation> {
+    guarded(|| {
+        let v = command::<4>(ob, COMMAND_LAYOUT)?;
+        Ok(PyAllocation(allocator.allocate(v)?))
+    })
+}
+
+fn parse_mode(mode: Option<&Bound<'_, PyAny>>) -> Result<WcaMode> {
+    match mode {
+        None => Ok(WcaMode::default()),
+        Some(m) => {
+            let name = choice(m, "mode", &["interpolated", "edge"])?;
+            Ok(name.parse()?)
+        }
+    }
+}
+
+/// WCA, the weighted pseudo-inverse allocator of Ducard & Hua (Sections IV–VI).
+///
+/// vehicle: a Hexacopter. yaw_reserve: N_max, N·m, the yaw torque kept producible
+/// (Section VI; the thrust range shrinks by T_N = (μ/κ) N_max at each end and |N| is limited
+/// to N_max); 0 (the default) discards every yaw command. mode: "interpolated" (Approach 2
+/// of Section V-E2: 1/3 inside the CCA hexagon, eq. (48) beyond) or "edge" (Approach 1).
+/// Immutable: one WCA may be shared between threads and called concurrently. Picklable.
+///
+/// >>> wca = WCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
+/// >>> r = wca.allocate([30.0, 1.0, 0.5, 0.02])
+/// >>> bool(r.saturated), [round(x, 6) for x in r.achieved]
+/// (False, [30.0, 1.0, 0.5, 0.02])
 #[pyclass(frozen, name = "WCA", module = "alloc._alloc")]
 pub(crate) struct PyWca(Wca);
 
 #[pymethods]
 impl PyWca {
     #[new]
-    #[pyo3(signature = (vehicle, yaw_reserve = None, mode = None))]
+    #[pyo3(signature = (vehicle, yaw_reserve = None, mode = None),
+           text_signature = "(vehicle, yaw_reserve=0.0, mode='interpolated')")]
     fn new(
-        vehicle: PyRef<'_, PyHexacopter>,
+        vehicle: &Bound<'_, PyAny>,
         yaw_reserve: Option<&Bound<'_, PyAny>>,
         mode: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        let yaw_reserve = yaw_reserve
-            .map(|y| real(y, "yaw_reserve"))
-            .transpose()?
-            .unwrap_or(0.0);
-        let mode = match mode {
-            None => WcaMode::default(),
-            Some(m) => {
-                let name: String = m.extract().map_err(|_| {
-                    InvalidParameterError::new_err(
-                        "mode must be a str: \"interpolated\" or \"edge\"",
-                    )
-                })?;
-                name.parse()
-                    .map_err(|e| InvalidParameterError::new_err(format!("{e}, got {name:?}")))?
-            }
-        };
-        Wca::new(vehicle.0, yaw_reserve, mode)
-            .map(Self)
-            .map_err(to_py)
+    ) -> Result<Self> {
+        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
+        let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
+        Ok(Self(Wca::new(
+            hexa.get().0,
+            yaw_reserve,
+            parse_mode(mode)?,
+        )?))
     }
 
+    /// The Hexacopter allocated for.
     #[getter]
     fn vehicle(&self) -> PyHexacopter {
         PyHexacopter(*self.0.vehicle())
     }
+    /// N_max, N·m: the largest |N| produced.
     #[getter]
     fn yaw_reserve(&self) -> f64 {
         self.0.envelope().yaw_max()
     }
+    /// "interpolated" or "edge".
     #[getter]
     fn mode(&self) -> &'static str {
         self.0.mode().name()
     }
-    /// `T̄_min`: the least thrust WCA produces, N.
+    /// T̄_min = T_min + T_N: the least thrust WCA produces, N.
     #[getter]
     fn thrust_min(&self) -> f64 {
         self.0.envelope().thrust_min()
     }
-    /// `T̄_max`: the most thrust WCA produces, N.
+    /// T̄_max = T_max − T_N: the most thrust WCA produces, N.
     #[getter]
     fn thrust_max(&self) -> f64 {
         self.0.envelope().thrust_max()
     }
 
-    fn allocate(&self, command: &Bound<'_, PyAny>) -> PyResult<PyAllocation> {
+    /// What WCA decides for one command before mixing: a WcaPlan with the weights, the
+    /// command it produces (thrust clamped, torque scaled, yaw limited) and whether any of
+    /// these reductions acted. Ω = A_W⁺ plan.command (eq. 20) is then within the rotor
+    /// limits by construction, before any clip.
+    fn plan(&self, command: &Bound<'_, PyAny>) -> Result<PyWcaPlan> {
+        guarded(|| {
+            let v = crate::args::command::<4>(command, COMMAND_LAYOUT)?;
+            wca_core::check_commands(core::slice::from_ref(&v))?;
+            Ok(PyWcaPlan(self.0.plan(v)))
+        })
+    }
+
+    /// Allocates one command [T, L, M, N] (N, N·m): an Allocation. A command beyond reach is
+    /// not an error: thrust is clamped, the torque scaled along its direction onto the WCA
+    /// hexagon and the yaw limited, and `saturated` says so.
+    fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
         allocate_one(&self.0, command)
     }
+    /// Allocates every row of `commands` (shape (k, 4)): a BatchAllocation, row i as
+    /// `allocate(commands[i])`. `out`: a BatchAllocation of k rows to write into instead of a
+    /// fresh one (checked again: dtype, shape, layout, and no memory shared with `commands`).
+    /// Nothing is written when a row is invalid.
     #[pyo3(signature = (commands, out = None))]
     fn allocate_batch(
         &self,
         commands: &Bound<'_, PyAny>,
         out: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Py<PyBatchAllocation>> {
-        allocate_many(&self.0, commands, out)
+    ) -> Result<Py<PyBatchAllocation>> {
+        allocate_batch(&self.0, commands, out)
     }
+
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("yaw_reserve", self.yaw_reserve())?;
+        kwargs.set_item("mode", self.mode())?;
+        Ok((PyTuple::new(py, [self.vehicle()])?, kwargs))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "WCA({}, yaw_reserve={:?}, mode={:?})",
@@ -328,82 +374,129 @@ impl PyWca {
     }
 }
 
+/// CCA, the classical allocator: Ω = A⁺ v (eqs. 9–10), then clipped to [ω_min², ω_max²]
+/// (Section III-G). Immutable and thread-safe like WCA. Picklable.
+///
+/// >>> r = CCA(Hexacopter.ducard_hua_2023()).allocate([30.0, 0.0, 0.0, 0.0])
+/// >>> [round(w, 6) for w in r.weights]
+/// [0.333333, 0.333333, 0.333333]
 #[pyclass(frozen, name = "CCA", module = "alloc._alloc")]
 pub(crate) struct PyCca(Cca);
 
 #[pymethods]
 impl PyCca {
     #[new]
-    fn new(vehicle: PyRef<'_, PyHexacopter>) -> Self {
-        Self(Cca::new(vehicle.0))
+    fn new(vehicle: &Bound<'_, PyAny>) -> Result<Self> {
+        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
+        Ok(Self(Cca::new(hexa.get().0)))
     }
+    /// The Hexacopter allocated for.
     #[getter]
     fn vehicle(&self) -> PyHexacopter {
         PyHexacopter(*self.0.vehicle())
     }
-    fn allocate(&self, command: &Bound<'_, PyAny>) -> PyResult<PyAllocation> {
+    /// Allocates one command [T, L, M, N]: an Allocation; `saturated` when a rotor speed was
+    /// clipped.
+    fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
         allocate_one(&self.0, command)
     }
+    /// Allocates every row of `commands` (shape (k, 4)), as WCA.allocate_batch.
     #[pyo3(signature = (commands, out = None))]
     fn allocate_batch(
         &self,
         commands: &Bound<'_, PyAny>,
         out: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Py<PyBatchAllocation>> {
-        allocate_many(&self.0, commands, out)
+    ) -> Result<Py<PyBatchAllocation>> {
+        allocate_batch(&self.0, commands, out)
+    }
+    fn __getnewargs__(&self) -> (PyHexacopter,) {
+        (self.vehicle(),)
     }
     fn __repr__(&self) -> String {
         format!("CCA({})", self.vehicle().__repr__())
     }
 }
 
+/// The WCA- and CCA-reachable (L, M) sets at one thrust (Sections IV–VI): in normalised
+/// torques both are the flat-topped hexagon max(2|M̄|, √3|L̄| + |M̄|) ≤ r, with r = 3α/2 for
+/// WCA (Fig. 19) and r = β for CCA (eqs. 24–26). Picklable.
 #[pyclass(frozen, name = "Reachable", module = "alloc._alloc")]
 pub(crate) struct PyReachable(Reachable);
 
 fn vertices(py: Python<'_>, v: [[f64; 2]; 6]) -> Bound<'_, PyArray2<f64>> {
     PyArray2::from_owned_array(
         py,
-        numpy::ndarray::Array2::from_shape_fn((6, 2), |(r, c)| v[r][c]),
+        numpy::ndarray::Array2::from_shape_fn((6, 2), |(r, c)| {
+            v.get(r).and_then(|p| p.get(c)).copied().unwrap_or(0.0)
+        }),
     )
 }
 
 #[pymethods]
 impl PyReachable {
+    /// The thrust queried, N.
     #[getter]
     fn thrust(&self) -> f64 {
         self.0.thrust
     }
+    /// α = min(1 − 3e, E − e, 3E − 1), eq. (40): the size of the WCA hexagon in normalised
+    /// torque (its top edge is M̄ = 3α/4); 0 outside [T̄_min, T̄_max].
     #[getter]
     fn alpha(&self) -> f64 {
         self.0.alpha
     }
+    /// β = min(1 − 3e, 3E − 1), eqs. (24)–(26): the size of the CCA hexagon (2|M̄| ≤ β);
+    /// 0 outside [T̄_min, T̄_max].
     #[getter]
     fn beta(&self) -> f64 {
         self.0.beta
     }
+    /// Largest |L| WCA reaches at M = 0, N·m.
     #[getter]
     fn wca_l_max(&self) -> f64 {
         self.0.wca_l_max
     }
+    /// Largest |M| WCA reaches at L = 0, N·m.
     #[getter]
     fn wca_m_max(&self) -> f64 {
         self.0.wca_m_max
     }
+    /// Largest |L| CCA reaches at M = 0, N·m.
     #[getter]
     fn cca_l_max(&self) -> f64 {
         self.0.cca_l_max
     }
+    /// Largest |M| CCA reaches at L = 0, N·m.
     #[getter]
     fn cca_m_max(&self) -> f64 {
         self.0.cca_m_max
     }
+    /// Vertices of the WCA hexagon in (L, M), N·m, shape (6, 2), counter-clockwise from +L.
     #[getter]
     fn wca_vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         vertices(py, self.0.wca_vertices())
     }
+    /// Vertices of the CCA hexagon in (L, M), N·m, shape (6, 2), counter-clockwise from +L.
     #[getter]
     fn cca_vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         vertices(py, self.0.cca_vertices())
+    }
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let r = &self.0;
+        let rebuild = py.import("alloc._alloc")?.getattr("_reachable")?;
+        let state = (
+            r.thrust,
+            r.alpha,
+            r.beta,
+            r.wca_l_max,
+            r.wca_m_max,
+            r.cca_l_max,
+            r.cca_m_max,
+        );
+        Ok((rebuild, state.into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         let r = &self.0;
@@ -414,20 +507,51 @@ impl PyReachable {
     }
 }
 
+/// Unpickles a `Reachable`.
 #[pyfunction]
-#[pyo3(signature = (vehicle, thrust, yaw_reserve = None))]
+fn _reachable(
+    thrust: f64,
+    alpha: f64,
+    beta: f64,
+    wca_l_max: f64,
+    wca_m_max: f64,
+    cca_l_max: f64,
+    cca_m_max: f64,
+) -> PyReachable {
+    PyReachable(Reachable {
+        thrust,
+        alpha,
+        beta,
+        wca_l_max,
+        wca_m_max,
+        cca_l_max,
+        cca_m_max,
+    })
+}
+
+/// The WCA- and CCA-reachable (L, M) sets of `vehicle` at `thrust` (N), keeping
+/// `yaw_reserve` (N_max, N·m, as for WCA; default 0) producible: a Reachable. A thrust outside
+/// [T̄_min, T̄_max] reaches no torque (every size 0).
+///
+/// >>> r = reachable(Hexacopter.ducard_hua_2023(), 30.0)
+/// >>> bool(r.wca_l_max > r.cca_l_max > 0)
+/// True
+#[pyfunction]
+#[pyo3(signature = (vehicle, thrust, yaw_reserve = None),
+       text_signature = "(vehicle, thrust, yaw_reserve=0.0)")]
 fn reachable(
-    vehicle: PyRef<'_, PyHexacopter>,
+    vehicle: &Bound<'_, PyAny>,
     thrust: &Bound<'_, PyAny>,
     yaw_reserve: Option<&Bound<'_, PyAny>>,
-) -> PyResult<PyReachable> {
-    let yaw_reserve = yaw_reserve
-        .map(|y| real(y, "yaw_reserve"))
-        .transpose()?
-        .unwrap_or(0.0);
-    wca_core::reachable(&vehicle.0, real(thrust, "thrust")?, yaw_reserve)
-        .map(PyReachable)
-        .map_err(to_py)
+) -> Result<PyReachable> {
+    let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
+    let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
+    let thrust = real(thrust, "thrust")?;
+    Ok(PyReachable(wca_core::reachable(
+        &hexa.get().0,
+        thrust,
+        yaw_reserve,
+    )?))
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -435,8 +559,11 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWca>()?;
     m.add_class::<PyCca>()?;
     m.add_class::<PyAllocation>()?;
-    m.add_class::<PyBatchAllocation>()?;
+    m.add_class::<PyWcaPlan>()?;
     m.add_class::<PyReachable>()?;
     m.add_function(wrap_pyfunction!(reachable, m)?)?;
+    m.add_function(wrap_pyfunction!(_allocation, m)?)?;
+    m.add_function(wrap_pyfunction!(_reachable, m)?)?;
+    crate::batch::register(m)?;
     Ok(())
 }

@@ -1,23 +1,27 @@
-//! Vectoring-rotor multicopters: `Rotor`, `TiltRotorVehicle`, the three allocators and
-//! their results.
+//! Vectoring-rotor multicopters: `Rotor`, `TiltRotorVehicle` and their pickling.
 
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyUntypedArrayMethods};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
-use tilt_qp::{
-    Rotor, ThrustSet, TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed,
-    TiltRotorVehicle, TiltSettings,
-};
+use pyo3::types::{PyDict, PyTuple};
+use tilt_qp::{Rotor, TiltRotorVehicle};
 
-use crate::convert::{command, commands, real};
-use crate::errors::{tilt_to_py, InvalidInputError, InvalidParameterError};
+use crate::args::{describe, instance, integer, matrix, real, vector};
+use crate::errors::{guarded, Error, Result};
+use crate::hashing::hash_floats;
 
-const WRENCH_LAYOUT: &str = "[fx, fy, fz, tx, ty, tz]";
-
+/// One vectoring rotor (docs/conventions.md, section 2).
+///
+/// position: (x, y, z) of the rotor centre in body axes, m. kf: thrust coefficient,
+/// N/(rad/s)²; kt: reaction-torque coefficient, N·m/(rad/s)²; omega_min < omega_max: speed
+/// limits, rad/s; tilt_max: tilt limit ε_max in [0, π/2), rad; spin: +1 or −1, the sign of
+/// the reaction torque spin·(kt/kf)·F. orientation: the 3×3 matrix whose rows are the rotor
+/// axes x_r (the tilt axis), y_r, z_r (the thrust axis at zero tilt) in body coordinates;
+/// default: the radial frame (x_r towards the centre, z_r = z_b). Immutable, hashable,
+/// picklable; values are checked when a vehicle is built from it.
 #[pyclass(frozen, eq, name = "Rotor", module = "alloc._alloc")]
 #[derive(Clone, PartialEq)]
-pub(crate) struct PyRotor(Rotor);
+pub(crate) struct PyRotor(pub(crate) Rotor);
 
 #[pymethods]
 impl PyRotor {
@@ -33,30 +37,22 @@ impl PyRotor {
         tilt_max: &Bound<'_, PyAny>,
         spin: &Bound<'_, PyAny>,
         orientation: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        let position = command::<3>(position, "[x, y, z]")?;
+    ) -> Result<Self> {
+        let position = vector::<3>(position, "position")?;
         let orientation = match orientation {
-            Some(ob) => {
-                let rows = commands::<3>(ob, "x_r, y_r, z_r")?;
-                let flat = rows.as_slice()?;
-                if flat.len() != 9 {
-                    return Err(InvalidInputError::new_err(
-                        "orientation must have shape (3, 3)",
-                    ));
-                }
-                [
-                    [flat[0], flat[1], flat[2]],
-                    [flat[3], flat[4], flat[5]],
-                    [flat[6], flat[7], flat[8]],
-                ]
+            Some(ob) if !ob.is_none() => matrix::<3, 3>(ob, "orientation")?,
+            _ if !position.iter().all(|x| x.is_finite()) => {
+                return Err(Error::parameter(format!(
+                    "position must be finite, got {position:?}"
+                )))
             }
-            None => Rotor::radial_orientation(position).ok_or_else(|| {
-                InvalidParameterError::new_err(
-                    "a rotor on the z axis needs an explicit orientation",
-                )
+            _ => Rotor::radial_orientation(position).ok_or_else(|| {
+                Error::parameter(format!(
+                    "a rotor on the z axis (position {position:?}) needs an explicit orientation"
+                ))
             })?,
         };
-        Ok(Self(Rotor {
+        let rotor = Rotor {
             position,
             orientation,
             spin: real(spin, "spin")?,
@@ -65,41 +61,83 @@ impl PyRotor {
             omega_min: real(omega_min, "omega_min")?,
             omega_max: real(omega_max, "omega_max")?,
             tilt_max: real(tilt_max, "tilt_max")?,
-        }))
+        };
+        rotor.check()?;
+        Ok(Self(rotor))
     }
 
+    /// Position of the rotor centre in body axes, m, shape (3,).
     #[getter]
     fn position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, &self.0.position)
     }
+    /// Rows x_r, y_r, z_r of the rotor frame in body coordinates, shape (3, 3).
     #[getter]
     fn orientation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        Array2::from_shape_fn((3, 3), |(r, c)| self.0.orientation[r][c]).into_pyarray(py)
+        let d = &self.0.orientation;
+        Array2::from_shape_fn((3, 3), |(r, c)| {
+            d.get(r).and_then(|row| row.get(c)).copied().unwrap_or(0.0)
+        })
+        .into_pyarray(py)
     }
+    /// +1 or −1: the sign of the reaction torque.
     #[getter]
     fn spin(&self) -> f64 {
         self.0.spin
     }
+    /// Thrust coefficient, N/(rad/s)².
     #[getter]
     fn kf(&self) -> f64 {
         self.0.kf
     }
+    /// Reaction-torque coefficient, N·m/(rad/s)².
     #[getter]
     fn kt(&self) -> f64 {
         self.0.kt
     }
+    /// Least rotor speed, rad/s.
     #[getter]
     fn omega_min(&self) -> f64 {
         self.0.omega_min
     }
+    /// Largest rotor speed, rad/s.
     #[getter]
     fn omega_max(&self) -> f64 {
         self.0.omega_max
     }
+    /// Tilt limit ε_max, rad.
     #[getter]
     fn tilt_max(&self) -> f64 {
         self.0.tilt_max
     }
+
+    fn __hash__(&self) -> u64 {
+        let r = &self.0;
+        let mut values = r.position.to_vec();
+        values.extend(r.orientation.as_flattened());
+        values.extend([r.spin, r.kf, r.kt, r.omega_min, r.omega_max, r.tilt_max]);
+        hash_floats(&values)
+    }
+
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let r = &self.0;
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("kf", r.kf)?;
+        kwargs.set_item("kt", r.kt)?;
+        kwargs.set_item("omega_min", r.omega_min)?;
+        kwargs.set_item("omega_max", r.omega_max)?;
+        kwargs.set_item("tilt_max", r.tilt_max)?;
+        kwargs.set_item("spin", r.spin)?;
+        kwargs.set_item(
+            "orientation",
+            r.orientation.map(|row| row.to_vec()).to_vec(),
+        )?;
+        Ok((PyTuple::new(py, [r.position.to_vec()])?, kwargs))
+    }
+
     fn __repr__(&self) -> String {
         let r = &self.0;
         format!(
@@ -109,391 +147,110 @@ impl PyRotor {
     }
 }
 
-#[pyclass(frozen, name = "TiltRotorVehicle", module = "alloc._alloc")]
-pub(crate) struct PyTiltRotorVehicle(TiltRotorVehicle);
+/// A fully actuated multicopter with n ≥ 2 one-axis vectoring rotors: the rotors and the
+/// effectiveness matrix Γ (6 × 2n), [f; τ] = Γ x with x = (f_y1, f_z1, …) in rotor axes.
+///
+/// rotors: a sequence of Rotor. Refused (InvalidParameterError, naming the quantity) when a
+/// rotor is invalid, when a derived quantity (kt/kf, k_f ω², Γ, the largest wrench) is not
+/// finite, or when Γ does not have rank 6. Immutable, comparable, picklable.
+///
+/// >>> veh = TiltRotorVehicle.nery_bezerra_santos()
+/// >>> veh.n, veh.effectiveness_matrix.shape
+/// (6, (6, 12))
+#[pyclass(frozen, eq, name = "TiltRotorVehicle", module = "alloc._alloc")]
+#[derive(PartialEq)]
+pub(crate) struct PyTiltRotorVehicle(pub(crate) TiltRotorVehicle);
 
 #[pymethods]
 impl PyTiltRotorVehicle {
     #[new]
-    fn new(rotors: Vec<PyRef<'_, PyRotor>>) -> PyResult<Self> {
-        TiltRotorVehicle::new(rotors.iter().map(|r| r.0.clone()).collect())
-            .map(Self)
-            .map_err(tilt_to_py)
+    fn new(rotors: &Bound<'_, PyAny>) -> Result<Self> {
+        let items = rotors
+            .try_iter()
+            .map_err(|_| {
+                Error::parameter(format!(
+                    "rotors must be a sequence of Rotor, got {}",
+                    describe(rotors)
+                ))
+            })?
+            .take(tilt_qp::MAX_ROTORS + 1)
+            .map(|item| {
+                let item = item?;
+                Ok(instance::<PyRotor>(&item, "rotors[i]", "a Rotor")?
+                    .get()
+                    .0
+                    .clone())
+            })
+            .collect::<Result<Vec<Rotor>>>()?;
+        guarded(|| Ok(Self(TiltRotorVehicle::new(items)?)))
     }
 
+    /// The regular layout of the conventions: rotor i (1-based) at azimuth 2π(i−1)/n on a
+    /// circle of radius `arm` (m), radial rotor frame, spin (−1)^(i+1), identical limits.
+    /// n: an integer in [2, MAX_ROTORS].
     #[staticmethod]
     #[pyo3(signature = (n, arm, kf, kt, omega_min, omega_max, tilt_max))]
     #[allow(clippy::too_many_arguments)]
     fn regular(
-        n: usize,
+        n: &Bound<'_, PyAny>,
         arm: &Bound<'_, PyAny>,
         kf: &Bound<'_, PyAny>,
         kt: &Bound<'_, PyAny>,
         omega_min: &Bound<'_, PyAny>,
         omega_max: &Bound<'_, PyAny>,
         tilt_max: &Bound<'_, PyAny>,
-    ) -> PyResult<Self> {
-        TiltRotorVehicle::regular(
-            n,
-            real(arm, "arm")?,
-            real(kf, "kf")?,
-            real(kt, "kt")?,
-            real(omega_min, "omega_min")?,
-            real(omega_max, "omega_max")?,
-            real(tilt_max, "tilt_max")?,
-        )
-        .map(Self)
-        .map_err(tilt_to_py)
+    ) -> Result<Self> {
+        let max = i64::try_from(tilt_qp::MAX_ROTORS).unwrap_or(i64::MAX);
+        let n = usize::try_from(integer(n, "n", 2, max)?).unwrap_or(0);
+        let (arm, kf, kt) = (real(arm, "arm")?, real(kf, "kf")?, real(kt, "kt")?);
+        let (omega_min, omega_max) = (real(omega_min, "omega_min")?, real(omega_max, "omega_max")?);
+        let tilt_max = real(tilt_max, "tilt_max")?;
+        guarded(|| {
+            Ok(Self(TiltRotorVehicle::regular(
+                n, arm, kf, kt, omega_min, omega_max, tilt_max,
+            )?))
+        })
     }
 
+    /// The hexacopter of Section 4 of the tilt paper (n = 6, arm 0.25 m).
     #[staticmethod]
-    fn nery_bezerra_santos() -> Self {
-        Self(TiltRotorVehicle::nery_bezerra_santos())
+    fn nery_bezerra_santos() -> Result<Self> {
+        Ok(Self(TiltRotorVehicle::nery_bezerra_santos()?))
     }
 
+    /// Number of rotors n.
     #[getter]
     fn n(&self) -> usize {
         self.0.len()
     }
+    /// The rotors, as Rotor objects.
     #[getter]
     fn rotors(&self) -> Vec<PyRotor> {
         self.0.rotors().iter().cloned().map(PyRotor).collect()
     }
+    /// Γ, shape (6, 2n): [fx, fy, fz, tx, ty, tz] = Γ x, x = (f_y1, f_z1, …, f_yn, f_zn).
     #[getter]
     fn effectiveness_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let g = self.0.effectiveness();
-        Array2::from_shape_fn((6, g.ncols()), |(r, c)| g[(r, c)]).into_pyarray(py)
+        Array2::from_shape_fn((6, g.ncols()), |(r, c)| {
+            g.get((r, c)).copied().unwrap_or(0.0)
+        })
+        .into_pyarray(py)
     }
     fn __len__(&self) -> usize {
         self.0.len()
+    }
+    fn __getnewargs__(&self) -> (Vec<PyRotor>,) {
+        (self.rotors(),)
     }
     fn __repr__(&self) -> String {
         format!("TiltRotorVehicle(n={})", self.0.len())
     }
 }
 
-/// One vectoring-rotor allocation.
-#[pyclass(frozen, name = "TiltAllocation", module = "alloc._alloc")]
-pub(crate) struct PyTiltAllocation(TiltAllocation);
-
-#[pymethods]
-impl PyTiltAllocation {
-    #[getter]
-    fn omega<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.0.omega)
-    }
-    #[getter]
-    fn tilt<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.0.tilt)
-    }
-    #[getter]
-    fn thrust<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        Array2::from_shape_fn((self.0.thrust.len(), 2), |(i, k)| self.0.thrust[i][k])
-            .into_pyarray(py)
-    }
-    #[getter]
-    fn achieved<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.0.achieved)
-    }
-    #[getter]
-    fn status(&self) -> &'static str {
-        self.0.status.name()
-    }
-    #[getter]
-    fn cost(&self) -> f64 {
-        self.0.cost
-    }
-    #[getter]
-    fn iterations(&self) -> u32 {
-        self.0.iterations
-    }
-    #[getter]
-    fn violations(&self) -> u32 {
-        self.0.violations
-    }
-    fn __repr__(&self) -> String {
-        let r = &self.0;
-        format!(
-            "TiltAllocation(status={:?}, omega={:?}, tilt={:?}, achieved={:?})",
-            r.status.name(),
-            r.omega,
-            r.tilt,
-            r.achieved
-        )
-    }
-}
-
-/// Vectoring-rotor allocations of a batch, one row per command.
-#[pyclass(frozen, name = "TiltBatchAllocation", module = "alloc._alloc")]
-pub(crate) struct PyTiltBatch {
-    #[pyo3(get)]
-    omega: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    tilt: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    thrust: Py<PyArray3<f64>>,
-    #[pyo3(get)]
-    achieved: Py<PyArray2<f64>>,
-    #[pyo3(get)]
-    status: Py<PyAny>,
-    #[pyo3(get)]
-    cost: Py<PyArray1<f64>>,
-    #[pyo3(get)]
-    iterations: Py<PyArray1<u32>>,
-    #[pyo3(get)]
-    violations: Py<PyArray1<u32>>,
-    rows: usize,
-}
-
-#[pymethods]
-impl PyTiltBatch {
-    fn __len__(&self) -> usize {
-        self.rows
-    }
-    fn __repr__(&self) -> String {
-        format!("TiltBatchAllocation(rows={})", self.rows)
-    }
-}
-
-fn tilt_one(
-    allocator: &mut impl TiltAllocate,
-    ob: &Bound<'_, PyAny>,
-) -> PyResult<PyTiltAllocation> {
-    let u = command::<6>(ob, WRENCH_LAYOUT)?;
-    allocator
-        .allocate(&u)
-        .map(PyTiltAllocation)
-        .map_err(tilt_to_py)
-}
-
-fn tilt_many(
-    allocator: &mut (impl TiltAllocate + Send),
-    ob: &Bound<'_, PyAny>,
-) -> PyResult<PyTiltBatch> {
-    let py = ob.py();
-    let input = commands::<6>(ob, WRENCH_LAYOUT)?;
-    let rows = input.shape()[0];
-    let n = allocator.vehicle().len();
-    let wrenches = input.as_slice()?.as_chunks::<6>().0;
-    // Every row is checked before the first solve, so a bad batch leaves the allocator's
-    // state (its previous solution) as it was.
-    tilt_qp::check_wrenches(wrenches).map_err(tilt_to_py)?;
-    // Solved with the GIL released into buffers sized once for the whole batch (nothing is
-    // allocated per row), then handed to NumPy without a copy.
-    let mut cols = TiltColumns::with_rows(rows, n);
-    py.detach(|| {
-        let mut out = TiltAllocation::new(n);
-        for u in wrenches {
-            allocator.allocate_into(u, &mut out)?;
-            cols.push(&out);
-        }
-        Ok(())
-    })
-    .map_err(tilt_to_py)?;
-    let names: Vec<Bound<'_, PyString>> = cols
-        .status
-        .iter()
-        .map(|s| PyString::intern(py, s))
-        .collect();
-    let status = py
-        .import("numpy")?
-        .getattr("asarray")?
-        .call1((names, "U"))?;
-    let shape_err = |e: numpy::ndarray::ShapeError| InvalidInputError::new_err(e.to_string());
-    Ok(PyTiltBatch {
-        omega: Array2::from_shape_vec((rows, n), cols.omega)
-            .map_err(shape_err)?
-            .into_pyarray(py)
-            .unbind(),
-        tilt: Array2::from_shape_vec((rows, n), cols.tilt)
-            .map_err(shape_err)?
-            .into_pyarray(py)
-            .unbind(),
-        thrust: Array3::from_shape_vec((rows, n, 2), cols.thrust)
-            .map_err(shape_err)?
-            .into_pyarray(py)
-            .unbind(),
-        achieved: Array2::from_shape_vec((rows, 6), cols.achieved)
-            .map_err(shape_err)?
-            .into_pyarray(py)
-            .unbind(),
-        status: status.unbind(),
-        cost: Array1::from_vec(cols.cost).into_pyarray(py).unbind(),
-        iterations: Array1::from_vec(cols.iterations).into_pyarray(py).unbind(),
-        violations: Array1::from_vec(cols.violations).into_pyarray(py).unbind(),
-        rows,
-    })
-}
-
-/// A batch's results, column by column, row-major.
-struct TiltColumns {
-    omega: Vec<f64>,
-    tilt: Vec<f64>,
-    thrust: Vec<f64>,
-    achieved: Vec<f64>,
-    status: Vec<&'static str>,
-    cost: Vec<f64>,
-    iterations: Vec<u32>,
-    violations: Vec<u32>,
-}
-
-impl TiltColumns {
-    fn with_rows(rows: usize, n: usize) -> Self {
-        Self {
-            omega: Vec::with_capacity(rows * n),
-            tilt: Vec::with_capacity(rows * n),
-            thrust: Vec::with_capacity(rows * n * 2),
-            achieved: Vec::with_capacity(rows * 6),
-            status: Vec::with_capacity(rows),
-            cost: Vec::with_capacity(rows),
-            iterations: Vec::with_capacity(rows),
-            violations: Vec::with_capacity(rows),
-        }
-    }
-
-    fn push(&mut self, r: &TiltAllocation) {
-        self.omega.extend_from_slice(&r.omega);
-        self.tilt.extend_from_slice(&r.tilt);
-        self.thrust.extend_from_slice(r.thrust.as_flattened());
-        self.achieved.extend_from_slice(&r.achieved);
-        self.status.push(r.status.name());
-        self.cost.push(r.cost);
-        self.iterations.push(r.iterations);
-        self.violations.push(r.violations);
-    }
-}
-
-/// Solver and fallback settings shared by `TiltAllocator` and `TiltRelaxed`.
-#[allow(clippy::too_many_arguments)]
-fn settings(
-    thrust_set: &str,
-    facets: usize,
-    rotor_weights: Option<Vec<f64>>,
-    smoothing: f64,
-    wrench_weights: Option<[f64; 6]>,
-    regularization: f64,
-    max_iter: u32,
-    tolerance: f64,
-    time_limit: Option<f64>,
-    shortcut: bool,
-    refinement: bool,
-) -> PyResult<TiltSettings> {
-    let thrust_set = match thrust_set {
-        "soc" => ThrustSet::Soc,
-        "polytope" => ThrustSet::Polytope { facets },
-        other => {
-            return Err(InvalidParameterError::new_err(format!(
-                "thrust_set must be \"soc\" or \"polytope\", got {other:?}"
-            )))
-        }
-    };
-    let defaults = TiltSettings::default();
-    Ok(TiltSettings {
-        thrust_set,
-        rotor_weights: rotor_weights.unwrap_or_default(),
-        smoothing,
-        wrench_weights: wrench_weights.unwrap_or(defaults.wrench_weights),
-        regularization,
-        max_iter,
-        tolerance,
-        time_limit: time_limit.unwrap_or(f64::INFINITY),
-        shortcut,
-        refinement,
-    })
-}
-
-/// A solver-backed allocator class: the same constructor (settings) and methods.
-macro_rules! solver_allocator {
-    ($class:ident, $name:literal, $inner:ident) => {
-        #[pyclass(name = $name, module = "alloc._alloc")]
-        pub(crate) struct $class($inner);
-
-        #[pymethods]
-        impl $class {
-            #[new]
-            #[pyo3(signature = (vehicle, thrust_set = "soc", facets = 8, *, rotor_weights = None,
-                                smoothing = 0.0, wrench_weights = None, regularization = 1e-6,
-                                max_iter = 100, tolerance = 1e-8, time_limit = None, shortcut = true,
-                                refinement = false))]
-            #[allow(clippy::too_many_arguments)]
-            fn new(
-                vehicle: PyRef<'_, PyTiltRotorVehicle>,
-                thrust_set: &str,
-                facets: usize,
-                rotor_weights: Option<Vec<f64>>,
-                smoothing: f64,
-                wrench_weights: Option<[f64; 6]>,
-                regularization: f64,
-                max_iter: u32,
-                tolerance: f64,
-                time_limit: Option<f64>,
-                shortcut: bool,
-                refinement: bool,
-            ) -> PyResult<Self> {
-                let s = settings(
-                    thrust_set,
-                    facets,
-                    rotor_weights,
-                    smoothing,
-                    wrench_weights,
-                    regularization,
-                    max_iter,
-                    tolerance,
-                    time_limit,
-                    shortcut,
-                    refinement,
-                )?;
-                $inner::new(vehicle.0.clone(), s).map(Self).map_err(tilt_to_py)
-            }
-            #[getter]
-            fn thrust_set(&self) -> &'static str {
-                self.0.settings().thrust_set.name()
-            }
-            #[getter]
-            fn vehicle(&self) -> PyTiltRotorVehicle {
-                PyTiltRotorVehicle(self.0.vehicle().clone())
-            }
-            fn allocate(&mut self, command: &Bound<'_, PyAny>) -> PyResult<PyTiltAllocation> {
-                tilt_one(&mut self.0, command)
-            }
-            fn allocate_batch(&mut self, commands: &Bound<'_, PyAny>) -> PyResult<PyTiltBatch> {
-                tilt_many(&mut self.0, commands)
-            }
-        }
-    };
-}
-
-solver_allocator!(PyTiltAllocator, "TiltAllocator", TiltAllocator);
-solver_allocator!(PyTiltRelaxed, "TiltRelaxed", TiltRelaxed);
-
-#[pyclass(name = "TiltPseudoInverse", module = "alloc._alloc")]
-pub(crate) struct PyTiltPseudoInverse(TiltPseudoInverse);
-
-#[pymethods]
-impl PyTiltPseudoInverse {
-    #[new]
-    fn new(vehicle: PyRef<'_, PyTiltRotorVehicle>) -> Self {
-        Self(TiltPseudoInverse::new(vehicle.0.clone()))
-    }
-    #[getter]
-    fn vehicle(&self) -> PyTiltRotorVehicle {
-        PyTiltRotorVehicle(self.0.vehicle().clone())
-    }
-    fn allocate(&mut self, command: &Bound<'_, PyAny>) -> PyResult<PyTiltAllocation> {
-        tilt_one(&mut self.0, command)
-    }
-    fn allocate_batch(&mut self, commands: &Bound<'_, PyAny>) -> PyResult<PyTiltBatch> {
-        tilt_many(&mut self.0, commands)
-    }
-}
-
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRotor>()?;
     m.add_class::<PyTiltRotorVehicle>()?;
-    m.add_class::<PyTiltAllocation>()?;
-    m.add_class::<PyTiltBatch>()?;
-    m.add_class::<PyTiltAllocator>()?;
-    m.add_class::<PyTiltRelaxed>()?;
-    m.add_class::<PyTiltPseudoInverse>()?;
+    m.add("MAX_ROTORS", tilt_qp::MAX_ROTORS)?;
     Ok(())
 }
