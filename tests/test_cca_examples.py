@@ -39,7 +39,7 @@ def test_fig_8_wrong_sign_pitch(hexa, veh):
     assert l == pytest.approx(1.082, abs=1e-3)
     assert m == pytest.approx(-0.187, abs=1e-3)
     assert n == pytest.approx(0.415, abs=1e-3)
-    assert m < 0 < 1
+    assert m < 0  # the request is +1 N·m: CCA reverses the pitch torque
     assert abs(t - 39.5) < 0.5 and abs(m + 0.2) < 0.02 and abs(n - 0.44) < 0.03
     assert wca[2] > 0  # WCA keeps the sign (and direction) of the torque.
 

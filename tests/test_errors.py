@@ -49,14 +49,13 @@ def test_allocator_parameters(hexa):
 @pytest.mark.parametrize("make", [lambda h: alloc.WCA(h), lambda h: alloc.CCA(h)])
 def test_bad_commands(hexa, make):
     allocator = make(hexa)
-    before = allocator.allocate([30, 1, 1, 0]).omega
     for v in ([30, math.nan, 0, 0], np.array([30, 0, 0, math.inf])):
         with pytest.raises(alloc.NonFiniteInputError, match="component"):
             allocator.allocate(v)
     for v in ([30, 0, 0], np.zeros(5), np.zeros((2, 4)), 3.0):
         with pytest.raises(alloc.InvalidInputError, match=r"shape \(4,\)"):
             allocator.allocate(v)
-    with pytest.raises(alloc.InvalidInputError, match="float64"):
+    with pytest.raises(alloc.InvalidInputError, match="real numbers"):
         allocator.allocate(["a", "b", "c", "d"])
     V = np.zeros((5, 4))
     V[3, 2] = math.nan
@@ -65,6 +64,15 @@ def test_bad_commands(hexa, make):
     for V in (np.zeros((5, 3)), np.zeros(4), np.zeros((2, 4, 1))):
         with pytest.raises(alloc.InvalidInputError, match=r"shape \(k, 4\)"):
             allocator.allocate_batch(V)
-    with pytest.raises(alloc.InvalidInputError, match="float64"):
+    with pytest.raises(alloc.InvalidInputError, match="real numbers"):
         allocator.allocate_batch([["a"] * 4])
-    np.testing.assert_array_equal(allocator.allocate([30, 1, 1, 0]).omega, before)
+
+
+@pytest.mark.parametrize("make", [lambda h: alloc.WCA(h), lambda h: alloc.CCA(h)])
+def test_hexa_allocators_are_immutable(hexa, make):
+    """They hold no state a failed call could corrupt: nothing can be assigned."""
+    allocator = make(hexa)
+    with pytest.raises(AttributeError):
+        allocator.vehicle = alloc.Hexacopter(**GOOD)
+    with pytest.raises(AttributeError):
+        hexa.mu = 1.0

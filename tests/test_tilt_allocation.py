@@ -193,10 +193,17 @@ def test_weights_and_smoothing():
     heavy = alloc.TiltAllocator(PAPER, rotor_weights=[10, 1, 1, 1, 1, 1]).allocate(u)
     # Weighting rotor 1 moves thrust off it.
     assert np.linalg.norm(heavy.thrust[0]) < np.linalg.norm(plain.thrust[0])
-    smooth = alloc.TiltAllocator(PAPER, smoothing=5.0)
-    first = smooth.allocate(u)
-    second = smooth.allocate(u * np.array([1, 1, 1.1, 1, 1, 1]))
-    assert second.status == first.status == "solved"
+    # Smoothing adds λ|x − x_prev|²: after the same first command, the step to a second
+    # one is shorter than without it, and both still produce their commands.
+    u2 = u * np.array([1, 1, 1.1, 1, 1, 1])
+    steps = []
+    for smoothing in (0.0, 5.0):
+        qp = alloc.TiltAllocator(PAPER, smoothing=smoothing)
+        first, second = qp.allocate(u), qp.allocate(u2)
+        assert first.status == second.status == "solved"
+        np.testing.assert_allclose(second.achieved, u2, atol=1e-6)
+        steps.append(np.linalg.norm(second.thrust - first.thrust))
+    assert steps[1] < steps[0]
 
 
 def test_bad_input_and_state_intact():

@@ -95,7 +95,7 @@ def test_invalid_rotor_descriptions():
         alloc.TiltRotorVehicle([alloc.Rotor([1, 0, 0], spin=0.5, **PAPER)] * 6)
     with pytest.raises(alloc.InvalidParameterError, match="z axis"):
         alloc.Rotor([0, 0, 1], spin=1, **PAPER)
-    with pytest.raises(alloc.InvalidInputError):
+    with pytest.raises(alloc.InvalidParameterError, match="position"):
         alloc.Rotor([0, 1], spin=1, **PAPER)
-    with pytest.raises(alloc.InvalidParameterError, match="at least 2"):
+    with pytest.raises(alloc.InvalidParameterError, match="rotors = 1: must be from 2"):
         alloc.TiltRotorVehicle([alloc.Rotor([1, 0, 0], spin=1, **PAPER)])

@@ -25,10 +25,13 @@ def within_limits(omega_sq, rel=0.0):
 @settings(max_examples=3000, deadline=None)
 @given(commands, reserves, modes)
 def test_wca_speeds_within_limits_before_clipping(v, yaw_reserve, mode):
-    r = alloc.WCA(HEXA, yaw_reserve=yaw_reserve, mode=mode).allocate(v)
+    wca = alloc.WCA(HEXA, yaw_reserve=yaw_reserve, mode=mode)
+    r = wca.allocate(v)
     assert np.all(r.omega >= HEXA.omega_min) and np.all(r.omega <= HEXA.omega_max)
-    # Ω before the rounding clip: eq. (20) applied to the produced command and weights.
-    raw = reference.weighted_inverse(VEH, *r.weights) @ r.achieved
+    # Ω before the rounding clip: eq. (20) applied to the planned command and weights.
+    plan = wca.plan(v)
+    np.testing.assert_array_equal(plan.weights, r.weights)
+    raw = reference.weighted_inverse(VEH, *plan.weights) @ plan.command
     assert within_limits(raw, rel=1e-9), raw
     assert np.all(np.isfinite(r.achieved)) and np.all(np.isfinite(r.weights))
 
