@@ -273,7 +273,7 @@ fn parse_mode(mode: Option<&Bound<'_, PyAny>>) -> Result<WcaMode> {
 ///
 /// >>> wca = WCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
 /// >>> r = wca.allocate([30.0, 1.0, 0.5, 0.02])
-/// >>> bool(r.saturated), [round(x, 6) for x in r.achieved]
+/// >>> bool(r.saturated), r.achieved.round(6).tolist()
 /// (False, [30.0, 1.0, 0.5, 0.02])
 #[pyclass(frozen, name = "WCA", module = "alloc._alloc")]
 pub(crate) struct PyWca(Wca);
@@ -378,7 +378,7 @@ impl PyWca {
 /// (Section III-G). Immutable and thread-safe like WCA. Picklable.
 ///
 /// >>> r = CCA(Hexacopter.ducard_hua_2023()).allocate([30.0, 0.0, 0.0, 0.0])
-/// >>> [round(w, 6) for w in r.weights]
+/// >>> r.weights.round(6).tolist()
 /// [0.333333, 0.333333, 0.333333]
 #[pyclass(frozen, name = "CCA", module = "alloc._alloc")]
 pub(crate) struct PyCca(Cca);
