@@ -3,6 +3,7 @@ shown by help()) and of the Python modules."""
 
 import doctest
 import importlib
+import sys
 
 import pytest
 
@@ -32,7 +33,9 @@ def test_every_public_name_has_a_docstring():
 
 
 def test_help_shows_signatures():
-    assert "yaw_reserve=0.0" in str(alloc.WCA.__text_signature__)
+    # A class's signature reaches an abi3 extension's type only from CPython 3.10.
+    if sys.version_info >= (3, 10):
+        assert "yaw_reserve=0.0" in str(alloc.WCA.__text_signature__)
     text = alloc.TiltAllocator.__doc__ or ""
     assert "Problem 2" in text
     assert alloc.WCA.allocate_batch.__text_signature__ == "($self, commands, out=None)"

@@ -56,6 +56,43 @@ fn single(c: &mut Criterion) {
     g.finish();
 }
 
+/// One WCA call on commands inside the CCA hexagon, between the two hexagons, on the WCA
+/// hexagon's edge and far outside it (with thrust and yaw beyond range): branch-free laws
+/// take the same time in every region.
+fn regions(c: &mut Criterion) {
+    let hexa = Hexacopter::ducard_hua_2023();
+    let wca = Wca::new(hexa, YAW_RESERVE, WcaMode::Interpolated).unwrap();
+    let mut g = c.benchmark_group("hexa/regions");
+    g.throughput(Throughput::Elements(ROUND as u64));
+    let thrust = 30.0;
+    let r = wca_core::reachable(&hexa, thrust, YAW_RESERVE).unwrap();
+    // Points at a fraction of the hexagons' size along directions spread over the circle.
+    let at = |scale: f64, t: f64, yaw: f64| -> Vec<[f64; 4]> {
+        (0..ROUND)
+            .map(|i| {
+                let angle = i as f64 * 2.399_963; // golden angle: every direction once
+                let (l, m) = (angle.cos() * r.wca_l_max, angle.sin() * r.wca_m_max);
+                [t, scale * l, scale * m, yaw]
+            })
+            .collect()
+    };
+    let cca_scale = 0.5 * r.cca_l_max / r.wca_l_max;
+    for (name, commands) in [
+        ("inside-cca", at(cca_scale, thrust, 0.01)),
+        ("between", at(0.95, thrust, 0.01)),
+        ("outside", at(1e6, 1e3, 5.0)),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for v in &commands {
+                    black_box(wca.allocate(black_box(*v)).ok());
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
 struct Buffers {
     omega: Vec<[f64; 6]>,
     omega_sq: Vec<[f64; 6]>,
@@ -106,5 +143,5 @@ fn batch(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, single, batch);
+criterion_group!(benches, single, regions, batch);
 criterion_main!(benches);
