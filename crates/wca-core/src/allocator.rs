@@ -210,7 +210,7 @@ pub(crate) fn allocate_rows<K: Kernel>(
 
 /// [`rows`] compiled for AVX2 and FMA.
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,movbe,popcnt,f16c")]
 fn rows_avx2<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
     rows(kernel, commands, out);
 }
