@@ -188,9 +188,9 @@ pub(crate) fn allocate_one<K: Kernel>(kernel: &K, command: [f64; 4]) -> Allocati
     }
 }
 
-/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel, on
-/// AVX2 and FMA where the CPU has them (checked at run time, so the same build runs on
-/// every x86-64 CPU).
+/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel,
+/// compiled for x86-64-v3 where the CPU has it (checked at run time, so the same build runs
+/// on every x86-64 CPU).
 #[allow(unsafe_code)]
 pub(crate) fn allocate_rows<K: Kernel>(
     kernel: &K,
@@ -199,19 +199,34 @@ pub(crate) fn allocate_rows<K: Kernel>(
 ) -> Result<(), AllocError> {
     validate(commands, &out)?;
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-        // SAFETY: `rows_avx2` only needs AVX2 and FMA, which the CPU was just found to have.
-        unsafe { rows_avx2(kernel, commands, out) };
+    if has_x86_64_v3() {
+        // SAFETY: `rows_v3` needs exactly the features `has_x86_64_v3` found on this CPU.
+        unsafe { rows_v3(kernel, commands, out) };
         return Ok(());
     }
     rows(kernel, commands, out);
     Ok(())
 }
 
-/// [`rows`] compiled for AVX2 and FMA.
+/// Whether the CPU has every feature [`rows_v3`] is compiled for (x86-64-v3's).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+fn has_x86_64_v3() -> bool {
+    use std::is_x86_feature_detected as has;
+    has!("avx")
+        && has!("avx2")
+        && has!("fma")
+        && has!("bmi1")
+        && has!("bmi2")
+        && has!("lzcnt")
+        && has!("movbe")
+        && has!("popcnt")
+        && has!("f16c")
+}
+
+/// [`rows`] compiled for x86-64-v3 (AVX2, FMA, BMI1/2, ...).
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,movbe,popcnt,f16c")]
-fn rows_avx2<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
+fn rows_v3<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
     rows(kernel, commands, out);
 }
 
