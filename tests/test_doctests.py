@@ -38,4 +38,4 @@ def test_help_shows_signatures():
         assert "yaw_reserve=0.0" in str(alloc.WCA.__text_signature__)
     text = alloc.TiltAllocator.__doc__ or ""
     assert "Problem 2" in text
-    assert alloc.WCA.allocate_batch.__text_signature__ == "($self, commands, out=None)"
+    assert alloc.WCA.allocate_batch.__text_signature__ == "($self, commands, out=None, fields=None)"

@@ -120,3 +120,30 @@ def test_out_must_be_a_batch_allocation(out):
     wca = alloc.WCA(alloc.Hexacopter.ducard_hua_2023())
     with pytest.raises(alloc.InvalidInputError, match="BatchAllocation"):
         wca.allocate_batch(np.zeros((3, 4)), out=out)
+
+
+@pytest.mark.parametrize("allocator", allocators(), ids=IDS)
+def test_fields_compute_only_what_is_asked(allocator):
+    V = wild_commands(np.random.default_rng(8), 1003)  # lanes and remainder rows
+    full = allocator.allocate_batch(V)
+    for fields in (("omega",), ("saturated", "weights"), ("achieved", "omega_sq", "omega")):
+        part = allocator.allocate_batch(V, fields=fields)
+        for name in FIELDS:
+            if name in fields:
+                np.testing.assert_array_equal(getattr(part, name), getattr(full, name))
+            else:
+                assert getattr(part, name) is None
+        again = allocator.allocate_batch(V[::-1].copy(), out=part)
+        assert again is part
+        np.testing.assert_array_equal(
+            getattr(part, fields[0]), getattr(allocator.allocate_batch(V[::-1].copy()), fields[0])
+        )
+        with pytest.raises(alloc.InvalidInputError, match="fields"):
+            allocator.allocate_batch(V, out=part, fields=FIELDS)
+
+
+@pytest.mark.parametrize("fields", [(), ("omega", "speed"), "omega", 3, [None]])
+def test_bad_fields_are_parameter_errors(fields):
+    wca = alloc.WCA(alloc.Hexacopter.ducard_hua_2023())
+    with pytest.raises(alloc.InvalidParameterError, match="fields"):
+        wca.allocate_batch(np.zeros((3, 4)), fields=fields)

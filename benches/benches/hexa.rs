@@ -113,11 +113,11 @@ impl Buffers {
     }
     fn out(&mut self) -> BatchOutput<'_> {
         BatchOutput {
-            omega: &mut self.omega,
-            omega_sq: &mut self.omega_sq,
-            achieved: &mut self.achieved,
-            weights: &mut self.weights,
-            saturated: &mut self.saturated,
+            omega: Some(&mut self.omega),
+            omega_sq: Some(&mut self.omega_sq),
+            achieved: Some(&mut self.achieved),
+            weights: Some(&mut self.weights),
+            saturated: Some(&mut self.saturated),
         }
     }
 }

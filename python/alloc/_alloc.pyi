@@ -119,24 +119,26 @@ class WcaPlan:
     def reduced(self) -> bool:
         """Whether thrust clamping, torque scaling or yaw limiting acted."""
 
+_Field = Literal["omega", "omega_sq", "achieved", "weights", "saturated"]
+
 @final
 class BatchAllocation:
-    """Allocations of a batch, one row per command."""
+    """Allocations of a batch, one row per command; an output not asked for is None."""
 
     @property
-    def omega(self) -> npt.NDArray[_Float]:
+    def omega(self) -> npt.NDArray[_Float] | None:
         """Shape (k, 6)."""
     @property
-    def omega_sq(self) -> npt.NDArray[_Float]:
+    def omega_sq(self) -> npt.NDArray[_Float] | None:
         """Shape (k, 6)."""
     @property
-    def achieved(self) -> npt.NDArray[_Float]:
+    def achieved(self) -> npt.NDArray[_Float] | None:
         """Shape (k, 4)."""
     @property
-    def weights(self) -> npt.NDArray[_Float]:
+    def weights(self) -> npt.NDArray[_Float] | None:
         """Shape (k, 3)."""
     @property
-    def saturated(self) -> npt.NDArray[np.bool_]:
+    def saturated(self) -> npt.NDArray[np.bool_] | None:
         """Shape (k,)."""
     def __len__(self) -> int: ...
 
@@ -167,10 +169,14 @@ class WCA:
         """Weights and produced command before mixing."""
     def allocate(self, command: _ArrayLike) -> Allocation: ...
     def allocate_batch(
-        self, commands: _ArrayLike, out: BatchAllocation | None = None
+        self,
+        commands: _ArrayLike,
+        out: BatchAllocation | None = None,
+        fields: Sequence[_Field] | None = None,
     ) -> BatchAllocation:
         """One row per command; with `out` (a result of as many rows) its arrays are
-        overwritten in place and it is returned, so repeated batches allocate nothing."""
+        overwritten in place and it is returned, so repeated batches allocate nothing;
+        `fields` limits the outputs computed (the others are None)."""
     def __getnewargs_ex__(self) -> tuple[tuple[Hexacopter], dict[str, object]]: ...
 
 @final
@@ -182,10 +188,14 @@ class CCA:
     def vehicle(self) -> Hexacopter: ...
     def allocate(self, command: _ArrayLike) -> Allocation: ...
     def allocate_batch(
-        self, commands: _ArrayLike, out: BatchAllocation | None = None
+        self,
+        commands: _ArrayLike,
+        out: BatchAllocation | None = None,
+        fields: Sequence[_Field] | None = None,
     ) -> BatchAllocation:
         """One row per command; with `out` (a result of as many rows) its arrays are
-        overwritten in place and it is returned, so repeated batches allocate nothing."""
+        overwritten in place and it is returned, so repeated batches allocate nothing;
+        `fields` limits the outputs computed (the others are None)."""
     def __getnewargs__(self) -> tuple[Hexacopter]: ...
 
 @final

@@ -104,11 +104,14 @@ def hexa_batch(
         def reuse(V: np.ndarray = V, into: alloc.BatchAllocation = reused) -> Any:
             return wca.allocate_batch(V, out=into)
 
+        def speeds_only(V: np.ndarray = V) -> Any:
+            return wca.allocate_batch(V, fields=("omega",))
+
         def classical(V: np.ndarray = V) -> Any:
             return cca.allocate_batch(V)
 
-        base, ours, into, cca_s = (
-            _best(f, repeat) for f in (numpy_minimal, fresh, reuse, classical)
+        base, ours, into, omega_only, cca_s = (
+            _best(f, repeat) for f in (numpy_minimal, fresh, reuse, speeds_only, classical)
         )
         out.append(
             {
@@ -117,6 +120,8 @@ def hexa_batch(
                 "numpy_pinv_clip_s": base,
                 "wca_s": ours,
                 "wca_out_s": into,
+                "wca_omega_s": omega_only,
+                "speedup_omega_vs_numpy": base / omega_only,
                 "wca_ns_per_row": ours / k * 1e9,
                 "wca_out_ns_per_row": into / k * 1e9,
                 "speedup_vs_numpy": base / ours,
@@ -278,14 +283,15 @@ def render(results: dict[str, Any]) -> str:
         "## Planar hexacopter, batches from Python (best of several runs)",
         "",
         "| rows | NumPy pinv+clip+sqrt (baseline) | WCA allocate_batch | × faster | "
-        "WCA allocate_batch(out=) | × faster |",
-        "|---|---|---|---|---|---|",
+        'WCA allocate_batch(out=) | × faster | WCA, fields=("omega",) | × faster |',
+        "|---|---|---|---|---|---|---|---|",
     ]
     lines += [
         f"| {r['rows']:,} | {r['numpy_pinv_clip_s'] * 1e3:.3g} ms | {r['wca_s'] * 1e3:.3g} ms "
         f"({r['wca_ns_per_row']:.1f} ns/row) | {r['speedup_vs_numpy']:.2f} | "
         f"{r['wca_out_s'] * 1e3:.3g} ms ({r['wca_out_ns_per_row']:.1f} ns/row) | "
-        f"{r['speedup_out_vs_numpy']:.2f} |"
+        f"{r['speedup_out_vs_numpy']:.2f} | {r['wca_omega_s'] * 1e3:.3g} ms | "
+        f"{r['speedup_omega_vs_numpy']:.2f} |"
         for r in results["hexa_batch"]
     ]
     first = results["hexa_batch"][0]

@@ -156,7 +156,10 @@ fn real_array<'py>(ob: &Bound<'py, PyAny>) -> std::result::Result<Bound<'py, PyA
     let rows_of_bytes = || {
         ob.cast::<PyList>()
             .map(|l| l.iter().any(|x| is_text_or_bytes(&x)))
-            .or_else(|_| ob.cast::<PyTuple>().map(|t| t.iter().any(|x| is_text_or_bytes(&x))))
+            .or_else(|_| {
+                ob.cast::<PyTuple>()
+                    .map(|t| t.iter().any(|x| is_text_or_bytes(&x)))
+            })
             .unwrap_or(false)
     };
     if is_text_or_bytes(ob) || rows_of_bytes() {

@@ -1,47 +1,73 @@
-//! Hexacopter batches: the `BatchAllocation` result, the re-validation of an `out=` result,
-//! and the run of a core allocator over every row with the GIL released, in chunks between
-//! which Ctrl-C is honoured.
+//! Hexacopter batches: the `BatchAllocation` result (with only the outputs asked for), the
+//! re-validation of an `out=` result, and the run of a core allocator over every row with the
+//! GIL released, in stretches between which Ctrl-C is honoured.
 
 use numpy::ndarray::Dimension;
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
+use numpy::{Element, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use wca_core::{Allocator, BatchOutput};
 
-use crate::args::{any_overlap, byte_range, commands, instance, out_array};
+use crate::args::{any_overlap, byte_range, choice, commands, describe, instance, out_array};
 use crate::buffers::zeros;
 use crate::errors::{guarded, Error, Result};
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
+/// The outputs of a batch, in order, with their columns (0: one value per row).
+const FIELDS: [(&str, usize); 5] = [
+    ("omega", 6),
+    ("omega_sq", 6),
+    ("achieved", 4),
+    ("weights", 3),
+    ("saturated", 0),
+];
 /// Rows per stretch run without the GIL; signals are checked between stretches
 /// (about 5 ms of work each on one core).
 const CHUNK_ROWS: usize = 1 << 18;
-/// Stretches from this many rows are split over threads, in pieces of `PARALLEL_PIECE`
-/// (see BENCHMARKS.md for where the split starts to pay).
+/// Stretches from this many rows are split over threads, in pieces of at most
+/// `PARALLEL_PIECE` (see BENCHMARKS.md for where the split starts to pay).
 const PARALLEL_ROWS: usize = 1 << 14;
 const PARALLEL_PIECE: usize = 1 << 13;
 
 /// A batch of allocations, one row per command: omega (k, 6), omega_sq (k, 6), achieved
 /// (k, 4), weights (k, 3) as float64 and saturated (k,) as bool, with the meanings of
-/// Allocation. Pass it back as `out=` to reuse its arrays. Picklable.
+/// Allocation; an output not asked for (`fields=`) is None. Pass it back as `out=` to
+/// reuse its arrays. Picklable.
 #[pyclass(frozen, name = "BatchAllocation", module = "alloc._alloc")]
 pub(crate) struct PyBatchAllocation {
-    /// Rotor speeds ω, rad/s, shape (k, 6).
+    /// Rotor speeds ω, rad/s, shape (k, 6), or None.
     #[pyo3(get)]
-    omega: Py<PyAny>,
-    /// Ω = ω², shape (k, 6).
+    omega: Option<Py<PyAny>>,
+    /// Ω = ω², shape (k, 6), or None.
     #[pyo3(get)]
-    omega_sq: Py<PyAny>,
-    /// The wrenches A Ω produced, shape (k, 4).
+    omega_sq: Option<Py<PyAny>>,
+    /// The wrenches A Ω produced, shape (k, 4), or None.
     #[pyo3(get)]
-    achieved: Py<PyAny>,
-    /// The weights [a, b, c], shape (k, 3).
+    achieved: Option<Py<PyAny>>,
+    /// The weights [a, b, c], shape (k, 3), or None.
     #[pyo3(get)]
-    weights: Py<PyAny>,
-    /// Whether each command was reduced, shape (k,).
+    weights: Option<Py<PyAny>>,
+    /// Whether each command was reduced, shape (k,), or None.
     #[pyo3(get)]
-    saturated: Py<PyAny>,
+    saturated: Option<Py<PyAny>>,
     rows: usize,
+}
+
+impl PyBatchAllocation {
+    fn arrays(&self) -> [&Option<Py<PyAny>>; 5] {
+        [
+            &self.omega,
+            &self.omega_sq,
+            &self.achieved,
+            &self.weights,
+            &self.saturated,
+        ]
+    }
+
+    /// Which outputs this result holds, in [`FIELDS`] order.
+    fn held(&self) -> [bool; 5] {
+        self.arrays().map(Option::is_some)
+    }
 }
 
 #[pymethods]
@@ -54,70 +80,109 @@ impl PyBatchAllocation {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let rebuild = py.import("alloc._alloc")?.getattr("_batch_allocation")?;
-        let state = (
-            self.omega.clone_ref(py),
-            self.omega_sq.clone_ref(py),
-            self.achieved.clone_ref(py),
-            self.weights.clone_ref(py),
-            self.saturated.clone_ref(py),
-        );
-        Ok((rebuild, state.into_pyobject(py)?))
+        let state = self.arrays().map(|a| a.as_ref().map(|a| a.clone_ref(py)));
+        Ok((rebuild, (state, self.rows).into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
-        format!("BatchAllocation(rows={})", self.rows)
+        let held: Vec<&str> = FIELDS
+            .iter()
+            .zip(self.held())
+            .filter(|(_, h)| *h)
+            .map(|((name, _), _)| *name)
+            .collect();
+        format!("BatchAllocation(rows={}, fields={held:?})", self.rows)
     }
 }
 
-/// The five typed arrays of a `BatchAllocation`, checked for `rows`.
+/// The typed arrays of a `BatchAllocation` (those it holds), checked for `rows`.
+#[derive(Default)]
 struct Outputs<'py> {
-    omega: Bound<'py, PyArrayDyn<f64>>,
-    omega_sq: Bound<'py, PyArrayDyn<f64>>,
-    achieved: Bound<'py, PyArrayDyn<f64>>,
-    weights: Bound<'py, PyArrayDyn<f64>>,
-    saturated: Bound<'py, PyArrayDyn<bool>>,
+    omega: Option<Bound<'py, PyArrayDyn<f64>>>,
+    omega_sq: Option<Bound<'py, PyArrayDyn<f64>>>,
+    achieved: Option<Bound<'py, PyArrayDyn<f64>>>,
+    weights: Option<Bound<'py, PyArrayDyn<f64>>>,
+    saturated: Option<Bound<'py, PyArrayDyn<bool>>>,
+}
+
+fn shape(rows: usize, columns: usize) -> Vec<usize> {
+    if columns == 0 {
+        vec![rows]
+    } else {
+        vec![rows, columns]
+    }
+}
+
+fn fresh<'py, T: Element>(
+    py: Python<'py>,
+    wanted: bool,
+    rows: usize,
+    columns: usize,
+) -> Result<Option<Bound<'py, PyArrayDyn<T>>>> {
+    wanted.then(|| zeros(py, &shape(rows, columns))).transpose()
+}
+
+fn checked<'py, T: Element>(
+    py: Python<'py>,
+    array: &Option<Py<PyAny>>,
+    field: (&str, usize),
+    dtype: &str,
+    rows: usize,
+) -> Result<Option<Bound<'py, PyArrayDyn<T>>>> {
+    array
+        .as_ref()
+        .map(|a| out_array(a.bind(py), field.0, dtype, &shape(rows, field.1)))
+        .transpose()
 }
 
 impl<'py> Outputs<'py> {
-    fn fresh(py: Python<'py>, rows: usize) -> Result<Self> {
+    fn fresh(py: Python<'py>, wanted: [bool; 5], rows: usize) -> Result<Self> {
+        let [o, osq, ach, w, sat] = wanted;
         Ok(Self {
-            omega: zeros(py, &[rows, 6])?,
-            omega_sq: zeros(py, &[rows, 6])?,
-            achieved: zeros(py, &[rows, 4])?,
-            weights: zeros(py, &[rows, 3])?,
-            saturated: zeros(py, &[rows])?,
+            omega: fresh(py, o, rows, 6)?,
+            omega_sq: fresh(py, osq, rows, 6)?,
+            achieved: fresh(py, ach, rows, 4)?,
+            weights: fresh(py, w, rows, 3)?,
+            saturated: fresh(py, sat, rows, 0)?,
         })
     }
 
     /// The arrays of `b`, re-checked: Python may have re-typed, resized or locked them.
     fn of(py: Python<'py>, b: &PyBatchAllocation, rows: usize) -> Result<Self> {
+        let [o, osq, ach, w, sat] = FIELDS;
         Ok(Self {
-            omega: out_array(b.omega.bind(py), "omega", "float64", &[rows, 6])?,
-            omega_sq: out_array(b.omega_sq.bind(py), "omega_sq", "float64", &[rows, 6])?,
-            achieved: out_array(b.achieved.bind(py), "achieved", "float64", &[rows, 4])?,
-            weights: out_array(b.weights.bind(py), "weights", "float64", &[rows, 3])?,
-            saturated: out_array(b.saturated.bind(py), "saturated", "bool", &[rows])?,
+            omega: checked(py, &b.omega, o, "float64", rows)?,
+            omega_sq: checked(py, &b.omega_sq, osq, "float64", rows)?,
+            achieved: checked(py, &b.achieved, ach, "float64", rows)?,
+            weights: checked(py, &b.weights, w, "float64", rows)?,
+            saturated: checked(py, &b.saturated, sat, "bool", rows)?,
         })
     }
 
     fn to_result(&self, rows: usize) -> PyBatchAllocation {
+        fn keep<T: Element>(a: &Option<Bound<'_, PyArrayDyn<T>>>) -> Option<Py<PyAny>> {
+            a.as_ref().map(|a| a.clone().into_any().unbind())
+        }
         PyBatchAllocation {
-            omega: self.omega.clone().into_any().unbind(),
-            omega_sq: self.omega_sq.clone().into_any().unbind(),
-            achieved: self.achieved.clone().into_any().unbind(),
-            weights: self.weights.clone().into_any().unbind(),
-            saturated: self.saturated.clone().into_any().unbind(),
+            omega: keep(&self.omega),
+            omega_sq: keep(&self.omega_sq),
+            achieved: keep(&self.achieved),
+            weights: keep(&self.weights),
+            saturated: keep(&self.saturated),
             rows,
         }
     }
 
-    fn ranges(&self) -> [(usize, usize); 5] {
+    fn ranges(&self) -> Vec<(usize, usize)> {
         [
-            byte_range(&self.omega),
-            byte_range(&self.omega_sq),
-            byte_range(&self.achieved),
-            byte_range(&self.weights),
-            byte_range(&self.saturated),
+            self.omega.as_ref().map(byte_range),
+            self.omega_sq.as_ref().map(byte_range),
+            self.achieved.as_ref().map(byte_range),
+            self.weights.as_ref().map(byte_range),
+            self.saturated.as_ref().map(byte_range),
         ]
+        .into_iter()
+        .flatten()
+        .collect()
     }
 }
 
@@ -125,48 +190,76 @@ impl<'py> Outputs<'py> {
 #[pyfunction]
 fn _batch_allocation(
     py: Python<'_>,
-    omega: &Bound<'_, PyAny>,
-    omega_sq: &Bound<'_, PyAny>,
-    achieved: &Bound<'_, PyAny>,
-    weights: &Bound<'_, PyAny>,
-    saturated: &Bound<'_, PyAny>,
+    arrays: [Option<Py<PyAny>>; 5],
+    rows: usize,
 ) -> Result<PyBatchAllocation> {
-    let rows = saturated
-        .cast::<numpy::PyUntypedArray>()
-        .ok()
-        .and_then(|a| a.shape().first().copied())
-        .ok_or_else(|| Error::input("saturated must be a 1-D bool array"))?;
+    let [omega, omega_sq, achieved, weights, saturated] = arrays;
     let b = PyBatchAllocation {
-        omega: omega.clone().unbind(),
-        omega_sq: omega_sq.clone().unbind(),
-        achieved: achieved.clone().unbind(),
-        weights: weights.clone().unbind(),
-        saturated: saturated.clone().unbind(),
+        omega,
+        omega_sq,
+        achieved,
+        weights,
+        saturated,
         rows,
     };
     Outputs::of(py, &b, rows)?;
     Ok(b)
 }
 
-fn borrow<'py, T: numpy::Element>(
-    array: &Bound<'py, PyArrayDyn<T>>,
+/// Which outputs `fields` asks for: None for all, else a sequence of their names.
+fn wanted_fields(fields: Option<&Bound<'_, PyAny>>) -> Result<[bool; 5]> {
+    let Some(fields) = fields.filter(|f| !f.is_none()) else {
+        return Ok([true; 5]);
+    };
+    let names: [&'static str; 5] = FIELDS.map(|(name, _)| name);
+    let mut wanted = [false; 5];
+    let items = fields
+        .try_iter()
+        .ok()
+        .filter(|_| !fields.is_instance_of::<pyo3::types::PyString>());
+    let Some(items) = items else {
+        return Err(Error::parameter(format!(
+            "fields must be a sequence of names among {names:?}, got {}",
+            describe(fields)
+        )));
+    };
+    for item in items {
+        let name = choice(&item?, "fields", &names)?;
+        for (slot, candidate) in wanted.iter_mut().zip(names) {
+            *slot |= candidate == name;
+        }
+    }
+    if wanted == [false; 5] {
+        return Err(Error::parameter(format!(
+            "fields must name at least one of {names:?}"
+        )));
+    }
+    Ok(wanted)
+}
+
+fn borrow<'py, T: Element>(
+    array: &Option<Bound<'py, PyArrayDyn<T>>>,
     field: &str,
-) -> Result<PyReadwriteArrayDyn<'py, T>> {
+) -> Result<Option<PyReadwriteArrayDyn<'py, T>>> {
     array
-        .try_readwrite()
-        .map_err(|_| Error::input(format!("out.{field} is in use by another call")))
+        .as_ref()
+        .map(|a| {
+            a.try_readwrite()
+                .map_err(|_| Error::input(format!("out.{field} is in use by another call")))
+        })
+        .transpose()
 }
 
-fn rows_of<'a, T, const N: usize>(
-    view: &'a mut PyReadwriteArrayDyn<'_, T>,
-) -> Result<&'a mut [[T; N]]>
-where
-    T: numpy::Element,
-{
-    Ok(view.as_slice_mut().map_err(PyErr::from)?.as_chunks_mut().0)
+fn rows_of<'a, T: Element, const N: usize>(
+    view: &'a mut Option<PyReadwriteArrayDyn<'_, T>>,
+) -> Result<Option<&'a mut [[T; N]]>> {
+    view.as_mut()
+        .map(|v| Ok(v.as_slice_mut().map_err(PyErr::from)?.as_chunks_mut().0))
+        .transpose()
 }
 
-/// Allocates every row of `commands` into a fresh `BatchAllocation` or into `out`.
+/// Allocates every row of `commands` into a fresh `BatchAllocation` holding the outputs
+/// `fields` asks for, or into `out`.
 ///
 /// Every row is checked before any is written. The rows are then computed with the GIL
 /// released, as NumPy does; the arrays stay referenced (and borrowed, for rust-numpy) for
@@ -176,16 +269,22 @@ pub(crate) fn allocate_batch(
     allocator: &(impl Allocator + Sync),
     commands_ob: &Bound<'_, PyAny>,
     out: Option<&Bound<'_, PyAny>>,
+    fields: Option<&Bound<'_, PyAny>>,
 ) -> Result<Py<PyBatchAllocation>> {
     guarded(|| {
         let py = commands_ob.py();
+        let wanted = wanted_fields(fields)?;
         let input = commands::<4>(commands_ob, COMMAND_LAYOUT)?;
         let (rows, _) = input.dims().into_pattern();
         let cmds = input.as_slice().map_err(PyErr::from)?.as_chunks::<4>().0;
-        wca_core::check_commands(cmds)?;
-        let (target, outputs) = match out {
+        // Nothing may be written when a row is bad: one stretch checks all its rows itself
+        // before writing, several need every row checked first.
+        if cmds.len() > CHUNK_ROWS {
+            wca_core::check_commands(cmds)?;
+        }
+        let (target, outputs) = match out.filter(|o| !o.is_none()) {
             None => {
-                let outputs = Outputs::fresh(py, rows)?;
+                let outputs = Outputs::fresh(py, wanted, rows)?;
                 (Py::new(py, outputs.to_result(rows))?, outputs)
             }
             Some(ob) => {
@@ -195,17 +294,24 @@ pub(crate) fn allocate_batch(
                     "a BatchAllocation returned by allocate_batch",
                 )
                 .map_err(|e| Error::input(PyErr::from(e).to_string()))?;
+                let held = b.get().held();
                 if b.get().rows != rows {
                     return Err(Error::input(format!(
                         "out holds {} rows, the commands {rows}",
                         b.get().rows
                     )));
                 }
+                if fields.is_some_and(|f| !f.is_none()) && held != wanted {
+                    return Err(Error::input(format!(
+                        "out holds the fields {}, not those asked for",
+                        b.get().__repr__()
+                    )));
+                }
                 let outputs = Outputs::of(py, b.get(), rows)?;
                 (b.unbind(), outputs)
             }
         };
-        let mut ranges = outputs.ranges().to_vec();
+        let mut ranges = outputs.ranges();
         ranges.push(byte_range(&input));
         if any_overlap(&ranges) {
             return Err(Error::input(
@@ -222,7 +328,10 @@ pub(crate) fn allocate_batch(
             omega_sq: rows_of::<_, 6>(&mut omega_sq)?,
             achieved: rows_of::<_, 4>(&mut achieved)?,
             weights: rows_of::<_, 3>(&mut weights)?,
-            saturated: saturated.as_slice_mut().map_err(PyErr::from)?,
+            saturated: saturated
+                .as_mut()
+                .map(|s| s.as_slice_mut().map_err(PyErr::from))
+                .transpose()?,
         };
         run_in_stretches(py, allocator, cmds, out)?;
         Ok(target)
@@ -233,39 +342,22 @@ pub(crate) fn allocate_batch(
 fn run_in_stretches(
     py: Python<'_>,
     allocator: &(impl Allocator + Sync),
-    cmds: &[[f64; 4]],
-    out: BatchOutput<'_>,
+    mut cmds: &[[f64; 4]],
+    mut out: BatchOutput<'_>,
 ) -> Result<()> {
-    let BatchOutput {
-        omega,
-        omega_sq,
-        achieved,
-        weights,
-        saturated,
-    } = out;
-    let stretches = cmds
-        .chunks(CHUNK_ROWS)
-        .zip(omega.chunks_mut(CHUNK_ROWS))
-        .zip(omega_sq.chunks_mut(CHUNK_ROWS))
-        .zip(achieved.chunks_mut(CHUNK_ROWS))
-        .zip(weights.chunks_mut(CHUNK_ROWS))
-        .zip(saturated.chunks_mut(CHUNK_ROWS));
-    for (((((c, omega), omega_sq), achieved), weights), saturated) in stretches {
-        let out = BatchOutput {
-            omega,
-            omega_sq,
-            achieved,
-            weights,
-            saturated,
-        };
+    while !cmds.is_empty() {
+        let mid = cmds.len().min(CHUNK_ROWS);
+        let (stretch, rest) = cmds.split_at(mid);
+        let (stretch_out, rest_out) = out.split_at(mid)?;
         py.detach(|| {
-            if c.len() >= PARALLEL_ROWS {
-                wca_core::allocate_batch_parallel(allocator, c, out, PARALLEL_PIECE)
+            if stretch.len() >= PARALLEL_ROWS {
+                wca_core::allocate_batch_parallel(allocator, stretch, stretch_out, PARALLEL_PIECE)
             } else {
-                allocator.allocate_batch(c, out)
+                allocator.allocate_batch(stretch, stretch_out)
             }
         })?;
         py.check_signals()?;
+        (cmds, out) = (rest, rest_out);
     }
     Ok(())
 }

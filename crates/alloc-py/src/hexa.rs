@@ -344,14 +344,16 @@ impl PyWca {
     /// Allocates every row of `commands` (shape (k, 4)): a BatchAllocation, row i as
     /// `allocate(commands[i])`. `out`: a BatchAllocation of k rows to write into instead of a
     /// fresh one (checked again: dtype, shape, layout, and no memory shared with `commands`).
+    /// `fields`: the outputs to compute, e.g. ("omega",) (default all; the others are None).
     /// Nothing is written when a row is invalid.
-    #[pyo3(signature = (commands, out = None))]
+    #[pyo3(signature = (commands, out = None, fields = None))]
     fn allocate_batch(
         &self,
         commands: &Bound<'_, PyAny>,
         out: Option<&Bound<'_, PyAny>>,
+        fields: Option<&Bound<'_, PyAny>>,
     ) -> Result<Py<PyBatchAllocation>> {
-        allocate_batch(&self.0, commands, out)
+        allocate_batch(&self.0, commands, out, fields)
     }
 
     fn __getnewargs_ex__<'py>(
@@ -401,13 +403,14 @@ impl PyCca {
         allocate_one(&self.0, command)
     }
     /// Allocates every row of `commands` (shape (k, 4)), as WCA.allocate_batch.
-    #[pyo3(signature = (commands, out = None))]
+    #[pyo3(signature = (commands, out = None, fields = None))]
     fn allocate_batch(
         &self,
         commands: &Bound<'_, PyAny>,
         out: Option<&Bound<'_, PyAny>>,
+        fields: Option<&Bound<'_, PyAny>>,
     ) -> Result<Py<PyBatchAllocation>> {
-        allocate_batch(&self.0, commands, out)
+        allocate_batch(&self.0, commands, out, fields)
     }
     fn __getnewargs__(&self) -> (PyHexacopter,) {
         (self.vehicle(),)

@@ -1,6 +1,5 @@
-use crate::allocator::{
-    allocate_one, allocate_rows, Allocation, Allocator, BatchOutput, Decision, Kernel,
-};
+use crate::allocator::{allocate_one, Allocation, Allocator, Decision, Kernel};
+use crate::batch::{allocate_rows, BatchOutput};
 use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
 use crate::real::Real;

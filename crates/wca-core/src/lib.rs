@@ -28,6 +28,7 @@
 
 mod allocator;
 mod attainable;
+mod batch;
 mod cca;
 mod error;
 mod math;
@@ -39,8 +40,9 @@ mod vehicle;
 mod wca;
 mod weights;
 
-pub use allocator::{check_commands, Allocation, Allocator, BatchOutput};
+pub use allocator::{Allocation, Allocator};
 pub use attainable::{reachable, Reachable, ThrustEnvelope};
+pub use batch::{check_commands, BatchOutput};
 pub use cca::Cca;
 pub use error::AllocError;
 pub use mixer::WeightedInverse;

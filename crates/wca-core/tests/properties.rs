@@ -182,11 +182,11 @@ fn batch_equals_single_calls_and_rejects_non_finite_rows() {
         [false; 3],
     );
     let out = wca_core::BatchOutput {
-        omega: &mut o,
-        omega_sq: &mut osq,
-        achieved: &mut a,
-        weights: &mut w,
-        saturated: &mut s,
+        omega: Some(&mut o),
+        omega_sq: Some(&mut osq),
+        achieved: Some(&mut a),
+        weights: Some(&mut w),
+        saturated: Some(&mut s),
     };
     wca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -198,11 +198,11 @@ fn batch_equals_single_calls_and_rejects_non_finite_rows() {
     }
     let bad = [[30.0, 0.0, 0.0, 0.0], [30.0, f64::NAN, 0.0, 0.0]];
     let out = wca_core::BatchOutput {
-        omega: &mut o[..2],
-        omega_sq: &mut osq[..2],
-        achieved: &mut a[..2],
-        weights: &mut w[..2],
-        saturated: &mut s[..2],
+        omega: Some(&mut o[..2]),
+        omega_sq: Some(&mut osq[..2]),
+        achieved: Some(&mut a[..2]),
+        weights: Some(&mut w[..2]),
+        saturated: Some(&mut s[..2]),
     };
     assert_eq!(
         wca.allocate_batch(&bad, out),
@@ -264,11 +264,11 @@ fn lane_batches_equal_single_calls() {
     let cca = Cca::new(hexa);
     let (mut o, mut osq, mut a, mut w, mut s) = outputs(commands.len());
     let out = wca_core::BatchOutput {
-        omega: &mut o,
-        omega_sq: &mut osq,
-        achieved: &mut a,
-        weights: &mut w,
-        saturated: &mut s,
+        omega: Some(&mut o),
+        omega_sq: Some(&mut osq),
+        achieved: Some(&mut a),
+        weights: Some(&mut w),
+        saturated: Some(&mut s),
     };
     wca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -281,11 +281,11 @@ fn lane_batches_equal_single_calls() {
     }
     let (mut o, mut osq, mut a, mut w, mut s) = outputs(commands.len());
     let out = wca_core::BatchOutput {
-        omega: &mut o,
-        omega_sq: &mut osq,
-        achieved: &mut a,
-        weights: &mut w,
-        saturated: &mut s,
+        omega: Some(&mut o),
+        omega_sq: Some(&mut osq),
+        achieved: Some(&mut a),
+        weights: Some(&mut w),
+        saturated: Some(&mut s),
     };
     cca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -318,11 +318,11 @@ fn parallel_batches_equal_sequential_ones() {
     wca.allocate_batch(
         &commands,
         wca_core::BatchOutput {
-            omega: &mut o1,
-            omega_sq: &mut q1,
-            achieved: &mut a1,
-            weights: &mut w1,
-            saturated: &mut s1,
+            omega: Some(&mut o1),
+            omega_sq: Some(&mut q1),
+            achieved: Some(&mut a1),
+            weights: Some(&mut w1),
+            saturated: Some(&mut s1),
         },
     )
     .unwrap();
@@ -330,11 +330,11 @@ fn parallel_batches_equal_sequential_ones() {
         &wca,
         &commands,
         wca_core::BatchOutput {
-            omega: &mut o2,
-            omega_sq: &mut q2,
-            achieved: &mut a2,
-            weights: &mut w2,
-            saturated: &mut s2,
+            omega: Some(&mut o2),
+            omega_sq: Some(&mut q2),
+            achieved: Some(&mut a2),
+            weights: Some(&mut w2),
+            saturated: Some(&mut s2),
         },
         333,
     )
@@ -347,11 +347,11 @@ fn parallel_batches_equal_sequential_ones() {
         &wca,
         &bad,
         wca_core::BatchOutput {
-            omega: &mut o,
-            omega_sq: &mut q,
-            achieved: &mut a,
-            weights: &mut w,
-            saturated: &mut s,
+            omega: Some(&mut o),
+            omega_sq: Some(&mut q),
+            achieved: Some(&mut a),
+            weights: Some(&mut w),
+            saturated: Some(&mut s),
         },
         333,
     );

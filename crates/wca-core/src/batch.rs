@@ -1,0 +1,302 @@
+//! Batches: the output slices (each optional, so a caller pays only for what it reads), their
+//! checks, and the driver that runs a method's kernel `LANES` commands at a time, compiled
+//! for x86-64-v3 too and chosen at run time.
+
+use crate::allocator::{allocate_one, check_finite, clip_sq, Allocation, Kernel};
+use crate::error::AllocError;
+use crate::real::{Lanes, Real, LANES};
+
+/// Output slices of a batch, one row per command; `None` for an output not wanted (it is
+/// then not computed either, where the method allows).
+#[derive(Debug, Default)]
+pub struct BatchOutput<'a> {
+    /// `ω`, rad/s.
+    pub omega: Option<&'a mut [[f64; 6]]>,
+    /// `Ω = ω²`.
+    pub omega_sq: Option<&'a mut [[f64; 6]]>,
+    /// `A Ω`.
+    pub achieved: Option<&'a mut [[f64; 4]]>,
+    /// `[a, b, c]`.
+    pub weights: Option<&'a mut [[f64; 3]]>,
+    /// See [`Allocation::saturated`].
+    pub saturated: Option<&'a mut [bool]>,
+}
+
+/// Checks a batch before any row is allocated: output sizes match, every command is finite.
+pub(crate) fn validate(commands: &[[f64; 4]], out: &BatchOutput<'_>) -> Result<(), AllocError> {
+    out.check_rows(commands.len())?;
+    check_commands(commands)
+}
+
+/// Checks that every command of a batch is finite, naming the first bad row and component.
+pub fn check_commands(commands: &[[f64; 4]]) -> Result<(), AllocError> {
+    for (row, command) in commands.iter().enumerate() {
+        check_finite(command, row)?;
+    }
+    Ok(())
+}
+
+/// An optional output slice split in two.
+type Halves<'a, T> = (Option<&'a mut [T]>, Option<&'a mut [T]>);
+
+/// Splits an optional slice at `mid` (`None` stays `None` on both sides).
+fn split<T>(s: Option<&mut [T]>, mid: usize) -> Result<Halves<'_, T>, AllocError> {
+    match s {
+        None => Ok((None, None)),
+        Some(s) => {
+            let got = s.len();
+            let (a, b) = s
+                .split_at_mut_checked(mid)
+                .ok_or(AllocError::LengthMismatch { expected: mid, got })?;
+            Ok((Some(a), Some(b)))
+        }
+    }
+}
+
+/// Iterates an optional slice's elements, or yields `None` forever.
+fn slots<T>(s: Option<&mut [T]>) -> impl Iterator<Item = Option<&mut T>> {
+    let (some, none) = match s {
+        Some(s) => (Some(s.iter_mut().map(Some)), None),
+        None => (None, Some(core::iter::repeat_with(|| None))),
+    };
+    some.into_iter().flatten().chain(none.into_iter().flatten())
+}
+
+impl<'a> BatchOutput<'a> {
+    /// Every output, each with `rows` rows.
+    pub fn all(
+        omega: &'a mut [[f64; 6]],
+        omega_sq: &'a mut [[f64; 6]],
+        achieved: &'a mut [[f64; 4]],
+        weights: &'a mut [[f64; 3]],
+        saturated: &'a mut [bool],
+    ) -> Self {
+        Self {
+            omega: Some(omega),
+            omega_sq: Some(omega_sq),
+            achieved: Some(achieved),
+            weights: Some(weights),
+            saturated: Some(saturated),
+        }
+    }
+
+    fn check_rows(&self, expected: usize) -> Result<(), AllocError> {
+        let rows = [
+            self.omega.as_ref().map(|s| s.len()),
+            self.omega_sq.as_ref().map(|s| s.len()),
+            self.achieved.as_ref().map(|s| s.len()),
+            self.weights.as_ref().map(|s| s.len()),
+            self.saturated.as_ref().map(|s| s.len()),
+        ];
+        match rows.into_iter().flatten().find(|&got| got != expected) {
+            Some(got) => Err(AllocError::LengthMismatch { expected, got }),
+            None => Ok(()),
+        }
+    }
+
+    /// The first `mid` rows and the rest.
+    pub fn split_at(self, mid: usize) -> Result<(Self, Self), AllocError> {
+        let (omega, omega_rest) = split(self.omega, mid)?;
+        let (omega_sq, omega_sq_rest) = split(self.omega_sq, mid)?;
+        let (achieved, achieved_rest) = split(self.achieved, mid)?;
+        let (weights, weights_rest) = split(self.weights, mid)?;
+        let (saturated, saturated_rest) = split(self.saturated, mid)?;
+        Ok((
+            Self {
+                omega,
+                omega_sq,
+                achieved,
+                weights,
+                saturated,
+            },
+            Self {
+                omega: omega_rest,
+                omega_sq: omega_sq_rest,
+                achieved: achieved_rest,
+                weights: weights_rest,
+                saturated: saturated_rest,
+            },
+        ))
+    }
+
+    /// The output rows, one slot per wanted output each.
+    pub(crate) fn into_rows(self) -> impl Iterator<Item = RowSlots<'a>> {
+        slots(self.omega)
+            .zip(slots(self.omega_sq))
+            .zip(slots(self.achieved))
+            .zip(slots(self.weights))
+            .zip(slots(self.saturated))
+            .map(
+                |((((omega, omega_sq), achieved), weights), saturated)| RowSlots {
+                    omega,
+                    omega_sq,
+                    achieved,
+                    weights,
+                    saturated,
+                },
+            )
+    }
+}
+
+/// The output slots of one row of a batch.
+pub(crate) struct RowSlots<'a> {
+    omega: Option<&'a mut [f64; 6]>,
+    omega_sq: Option<&'a mut [f64; 6]>,
+    achieved: Option<&'a mut [f64; 4]>,
+    weights: Option<&'a mut [f64; 3]>,
+    saturated: Option<&'a mut bool>,
+}
+
+fn put<T: Copy>(slot: Option<&mut T>, value: T) {
+    if let Some(slot) = slot {
+        *slot = value;
+    }
+}
+
+impl RowSlots<'_> {
+    #[inline(always)]
+    pub(crate) fn write(self, r: &Allocation) {
+        put(self.omega, r.omega);
+        put(self.omega_sq, r.omega_sq);
+        put(self.achieved, r.achieved);
+        put(self.weights, r.weights);
+        put(self.saturated, r.saturated);
+    }
+}
+
+/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel,
+/// compiled for x86-64-v3 where the CPU has it (checked at run time, so the same build runs
+/// on every x86-64 CPU).
+#[allow(unsafe_code)]
+pub(crate) fn allocate_rows<K: Kernel>(
+    kernel: &K,
+    commands: &[[f64; 4]],
+    out: BatchOutput<'_>,
+) -> Result<(), AllocError> {
+    validate(commands, &out)?;
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    if has_x86_64_v3() {
+        // SAFETY: `rows_v3` needs exactly the features `has_x86_64_v3` found on this CPU.
+        unsafe { rows_v3(kernel, commands, out) };
+        return Ok(());
+    }
+    rows(kernel, commands, out);
+    Ok(())
+}
+
+/// Whether the CPU has every feature [`rows_v3`] is compiled for (x86-64-v3's).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+fn has_x86_64_v3() -> bool {
+    use std::is_x86_feature_detected as has;
+    has!("avx")
+        && has!("avx2")
+        && has!("fma")
+        && has!("bmi1")
+        && has!("bmi2")
+        && has!("lzcnt")
+        && has!("movbe")
+        && has!("popcnt")
+        && has!("f16c")
+}
+
+/// [`rows`] compiled for x86-64-v3 (AVX2, FMA, BMI1/2, ...).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,movbe,popcnt,f16c")]
+fn rows_v3<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
+    rows(kernel, commands, out);
+}
+
+/// Rows of a batch as lanes: `rows[i][j]` becomes `lanes[j].0[i]`.
+#[inline(always)]
+#[allow(
+    clippy::indexing_slicing,
+    reason = "both indices come from `from_fn` over the arrays' own constant lengths"
+)]
+fn to_lanes<const N: usize>(rows: &[[f64; N]; LANES]) -> [Lanes; N] {
+    core::array::from_fn(|j| Lanes(core::array::from_fn(|i| rows[i][j])))
+}
+
+/// The inverse of [`to_lanes`].
+#[inline(always)]
+#[allow(
+    clippy::indexing_slicing,
+    reason = "both indices come from `from_fn` over the arrays' own constant lengths"
+)]
+fn to_rows<const N: usize>(lanes: &[Lanes; N]) -> [[f64; N]; LANES] {
+    core::array::from_fn(|i| core::array::from_fn(|j| lanes[j].0[i]))
+}
+
+/// An optional output cut into groups of `LANES` rows and the remaining rows.
+struct Grouped<'a, T> {
+    groups: Option<&'a mut [[T; LANES]]>,
+    rest: Option<&'a mut [T]>,
+}
+
+fn grouped<T>(s: Option<&mut [T]>) -> Grouped<'_, T> {
+    match s {
+        Some(s) => {
+            let (groups, rest) = s.as_chunks_mut::<LANES>();
+            Grouped {
+                groups: Some(groups),
+                rest: Some(rest),
+            }
+        }
+        None => Grouped {
+            groups: None,
+            rest: None,
+        },
+    }
+}
+
+/// The batch driver: sizes already checked by [`validate`]. Each wanted output is written;
+/// `ω` (a square root per rotor) and `A Ω` (24 products) are computed only when wanted.
+#[inline(always)]
+fn rows<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
+    let (mixer, bounds) = (kernel.mixer(), kernel.bounds());
+    let (cmd_groups, rest) = commands.as_chunks::<LANES>();
+    let (omega, omega_sq) = (grouped(out.omega), grouped(out.omega_sq));
+    let (achieved, weights) = (grouped(out.achieved), grouped(out.weights));
+    let saturated = grouped(out.saturated);
+    let outputs = slots(omega.groups)
+        .zip(slots(omega_sq.groups))
+        .zip(slots(achieved.groups))
+        .zip(slots(weights.groups))
+        .zip(slots(saturated.groups));
+    for (group, ((((o, osq), ach), w), sat)) in cmd_groups.iter().zip(outputs) {
+        let d = kernel.decide(to_lanes(group));
+        let clipped_sq = clip_sq(bounds, d.omega_sq);
+        if let Some(o) = o {
+            *o = to_rows(&clipped_sq.map(Lanes::sqrt));
+        }
+        if let Some(ach) = ach {
+            *ach = to_rows(&mixer.wrench(&clipped_sq));
+        }
+        if let Some(w) = w {
+            *w = to_rows(&d.weights);
+        }
+        let clipped_rows = to_rows(&clipped_sq);
+        if let Some(sat) = sat {
+            let raw = to_rows(&d.omega_sq);
+            for ((s, reduced), (clipped, raw)) in sat
+                .iter_mut()
+                .zip(d.reduced.0)
+                .zip(clipped_rows.iter().zip(raw))
+            {
+                *s = reduced != 0.0 || (K::REPORTS_CLIPPING && *clipped != raw);
+            }
+        }
+        if let Some(osq) = osq {
+            *osq = clipped_rows;
+        }
+    }
+    let rest_out = BatchOutput {
+        omega: omega.rest,
+        omega_sq: omega_sq.rest,
+        achieved: achieved.rest,
+        weights: weights.rest,
+        saturated: saturated.rest,
+    };
+    for (command, row) in rest.iter().zip(rest_out.into_rows()) {
+        row.write(&allocate_one(kernel, *command));
+    }
+}
