@@ -61,6 +61,9 @@ def strided(b):
     b.omega.shape = (6, len(b))
 
 
+# Re-typing and re-shaping in place is what NumPy 2.5 deprecates; it is how a kept result
+# gets damaged, so the warning is expected here.
+@pytest.mark.filterwarnings("ignore:Setting the (dtype|shape):DeprecationWarning")
 @pytest.mark.parametrize("allocator", allocators(), ids=IDS)
 @pytest.mark.parametrize(
     ("damage", "message"),

@@ -29,7 +29,11 @@ pub(crate) fn describe(ob: &Bound<'_, PyAny>) -> String {
         .unwrap_or_else(|_| "?".into());
     let repr = ob.repr().map(|r| r.to_string()).unwrap_or_default();
     let short: String = repr.chars().take(REPR_CHARS).collect();
-    let dots = if short.len() < repr.len() { "..." } else { "" };
+    let dots = if repr.chars().count() > REPR_CHARS {
+        "..."
+    } else {
+        ""
+    };
     format!("{kind} {short}{dots}")
 }
 
