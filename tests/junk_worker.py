@@ -760,20 +760,37 @@ def finite_float(name: str, v) -> float:
     return v
 
 
+def not_nan_float(name: str, v) -> float:
+    """The objective `cost` is ±inf where its value is beyond the float range (wrenches near
+    1.8e308); never NaN."""
+    if isinstance(v, bool) or not isinstance(v, float):
+        raise Invalid(f"{name} is {v!r}, not a float")
+    if math.isnan(v):
+        raise Invalid(f"{name} is NaN")
+    return v
+
+
+def not_nan(name: str, a: np.ndarray) -> np.ndarray:
+    first_bad(name, np.isnan(a), a, "is NaN")
+    return a
+
+
 def count(name: str, v) -> int:
     if isinstance(v, bool) or not isinstance(v, int) or v < 0:
         raise Invalid(f"{name} is {v!r}, not a non-negative int")
     return v
 
 
-def array(name: str, a, shape: tuple[int, ...], dtype=np.float64) -> np.ndarray:
+def array(
+    name: str, a, shape: tuple[int, ...], dtype=np.float64, finite: bool = True
+) -> np.ndarray:
     if not isinstance(a, np.ndarray):
         raise Invalid(f"{name} is a {type(a).__name__}, not an ndarray")
     if a.dtype != np.dtype(dtype):
         raise Invalid(f"{name} has dtype {a.dtype.str}, not {np.dtype(dtype).str}")
     if a.shape != shape:
         raise Invalid(f"{name} has shape {a.shape}, not {shape}")
-    if a.dtype.kind == "f":
+    if a.dtype.kind == "f" and finite:
         bad = np.argwhere(~np.isfinite(a))
         if bad.size:
             i = tuple(int(j) for j in bad[0])
@@ -968,7 +985,7 @@ def tilt_result(r, limits, rows: int | None) -> None:
         achieved = array("achieved", r.achieved, (6,))[None]
         if r.status not in STATUSES:
             raise Invalid(f"status {r.status!r}")
-        finite_float("cost", r.cost)
+        not_nan_float("cost", r.cost)
         count("iterations", r.iterations)
         count("violations", r.violations)
     else:
@@ -988,7 +1005,7 @@ def tilt_result(r, limits, rows: int | None) -> None:
             raise Invalid(f"status is {describe(status, 200)}, not a str array of shape ({rows},)")
         if not np.isin(status, STATUSES).all():
             raise Invalid(f"status {sorted(set(status.tolist()) - set(STATUSES))}")
-        array("cost", r.cost, (rows,))
+        not_nan("cost", array("cost", r.cost, (rows,), finite=False))
         array("iterations", r.iterations, (rows,), np.uint32)
         array("violations", r.violations, (rows,), np.uint32)
     bad = ~((omega >= lo * (1 - RTOL_TILT)) & (omega <= hi * (1 + RTOL_TILT)))
@@ -1425,16 +1442,16 @@ def tilt_settings_body(vehicle, thrust_set, facets, settings_) -> None:
         kwargs["thrust_set"] = resolve(thrust_set)
     if facets is not OMIT:
         kwargs["facets"] = resolve(facets)
-    # None is the default only where the signature says Optional; the flags take anything
+    # None is the default for every setting (the signature says Optional); flags take anything
     rules = {
-        "thrust_set": lambda x: enum_param(x, ("soc", "polytope"), optional=False),
-        "facets": count_param,
-        "max_iter": count_param,
+        "thrust_set": lambda x: enum_param(x, ("soc", "polytope"), optional=True),
+        "facets": lambda x: None if x is None else count_param(x),
+        "max_iter": lambda x: None if x is None else count_param(x),
         "rotor_weights": lambda x: vector_reading(x, ((n,), (0,)), optional=True),
         "wrench_weights": lambda x: vector_reading(x, ((6,),), optional=True),
-        "smoothing": real_param,
-        "regularization": real_param,
-        "tolerance": real_param,
+        "smoothing": lambda x: real_param(x, optional=True),
+        "regularization": lambda x: real_param(x, optional=True),
+        "tolerance": lambda x: real_param(x, optional=True),
         "time_limit": lambda x: real_param(x, optional=True),
     }
     whys = [bad_vehicle] + [reading(rules[k], x)[1] for k, x in kwargs.items() if k in rules]

@@ -149,8 +149,8 @@ class WCA:
     def __new__(
         cls,
         vehicle: Hexacopter,
-        yaw_reserve: float = 0.0,
-        mode: Literal["interpolated", "edge"] = "interpolated",
+        yaw_reserve: float | None = 0.0,
+        mode: Literal["interpolated", "edge"] | None = "interpolated",
     ) -> WCA: ...
     @property
     def vehicle(self) -> Hexacopter: ...
@@ -223,7 +223,7 @@ class Reachable:
     def cca_vertices(self) -> npt.NDArray[_Float]:
         """Shape (6, 2): `(L, M)` in N·m, counter-clockwise from +L."""
 
-def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float = 0.0) -> Reachable:
+def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = 0.0) -> Reachable:
     """Reachable sets of WCA and CCA at `thrust` (0 outside `[T̄_min, T̄_max]`)."""
 
 _ThrustSet = Literal["soc", "polytope"]
@@ -349,18 +349,18 @@ class TiltAllocator:
     def __new__(
         cls,
         vehicle: TiltRotorVehicle,
-        thrust_set: _ThrustSet = "soc",
-        facets: int = 8,
+        thrust_set: _ThrustSet | None = "soc",
+        facets: int | None = 8,
         *,
         rotor_weights: _ArrayLike | None = None,
-        smoothing: float = 0.0,
+        smoothing: float | None = 0.0,
         wrench_weights: _ArrayLike | None = None,
-        regularization: float = 1e-6,
-        max_iter: int = 100,
-        tolerance: float = 1e-8,
+        regularization: float | None = 1e-6,
+        max_iter: int | None = 100,
+        tolerance: float | None = 1e-8,
         time_limit: float | None = None,
-        shortcut: bool = True,
-        refinement: bool = False,
+        shortcut: bool | None = True,
+        refinement: bool | None = False,
     ) -> TiltAllocator: ...
     @property
     def thrust_set(self) -> _ThrustSet: ...
@@ -377,18 +377,18 @@ class TiltRelaxed:
     def __new__(
         cls,
         vehicle: TiltRotorVehicle,
-        thrust_set: _ThrustSet = "soc",
-        facets: int = 8,
+        thrust_set: _ThrustSet | None = "soc",
+        facets: int | None = 8,
         *,
         rotor_weights: _ArrayLike | None = None,
-        smoothing: float = 0.0,
+        smoothing: float | None = 0.0,
         wrench_weights: _ArrayLike | None = None,
-        regularization: float = 1e-6,
-        max_iter: int = 100,
-        tolerance: float = 1e-8,
+        regularization: float | None = 1e-6,
+        max_iter: int | None = 100,
+        tolerance: float | None = 1e-8,
         time_limit: float | None = None,
-        shortcut: bool = True,
-        refinement: bool = False,
+        shortcut: bool | None = True,
+        refinement: bool | None = False,
     ) -> TiltRelaxed: ...
     @property
     def thrust_set(self) -> _ThrustSet: ...

@@ -42,7 +42,8 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// "saturated" (not producible: the closest wrench in the fallback's weighted sense, or by
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
 /// previous command is kept); cost: the objective of the program that ran, at the returned
-/// thrusts (0 for the pseudo-inverse); iterations: interior-point iterations; violations:
+/// thrusts (0 for the pseudo-inverse; ±inf where that value is beyond the float range, for
+/// wrenches near 1.8e308; never NaN); iterations: interior-point iterations; violations:
 /// speed/tilt bounds the raw output violated before the final clip.
 #[pyclass(frozen, name = "TiltAllocation", module = "alloc._alloc")]
 pub(crate) struct PyTiltAllocation(TiltAllocation);
