@@ -23,13 +23,23 @@ pub struct BatchOutput<'a> {
 }
 
 /// Checks a batch before any row is allocated: output sizes match, every command is finite.
+#[inline(always)]
 pub(crate) fn validate(commands: &[[f64; 4]], out: &BatchOutput<'_>) -> Result<(), AllocError> {
     out.check_rows(commands.len())?;
     check_commands(commands)
 }
 
 /// Checks that every command of a batch is finite, naming the first bad row and component.
+#[inline(always)]
 pub fn check_commands(commands: &[[f64; 4]]) -> Result<(), AllocError> {
+    // A branch-free scan that vectorises; the row is looked for only when one is bad.
+    let all_finite = commands
+        .as_flattened()
+        .iter()
+        .fold(true, |ok, x| ok & x.is_finite());
+    if all_finite {
+        return Ok(());
+    }
     for (row, command) in commands.iter().enumerate() {
         check_finite(command, row)?;
     }
@@ -173,15 +183,12 @@ pub(crate) fn allocate_rows<K: Kernel>(
     commands: &[[f64; 4]],
     out: BatchOutput<'_>,
 ) -> Result<(), AllocError> {
-    validate(commands, &out)?;
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     if has_x86_64_v3() {
         // SAFETY: `rows_v3` needs exactly the features `has_x86_64_v3` found on this CPU.
-        unsafe { rows_v3(kernel, commands, out) };
-        return Ok(());
+        return unsafe { rows_v3(kernel, commands, out) };
     }
-    rows(kernel, commands, out);
-    Ok(())
+    checked_rows(kernel, commands, out)
 }
 
 /// Whether the CPU has every feature [`rows_v3`] is compiled for (x86-64-v3's).
@@ -199,11 +206,27 @@ fn has_x86_64_v3() -> bool {
         && has!("f16c")
 }
 
-/// [`rows`] compiled for x86-64-v3 (AVX2, FMA, BMI1/2, ...).
+/// [`checked_rows`] compiled for x86-64-v3 (AVX2, FMA, BMI1/2, ...).
 #[cfg(all(feature = "std", target_arch = "x86_64"))]
 #[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,movbe,popcnt,f16c")]
-fn rows_v3<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
+fn rows_v3<K: Kernel>(
+    kernel: &K,
+    commands: &[[f64; 4]],
+    out: BatchOutput<'_>,
+) -> Result<(), AllocError> {
+    checked_rows(kernel, commands, out)
+}
+
+/// The checks (the finiteness scan vectorises too), then every row.
+#[inline(always)]
+fn checked_rows<K: Kernel>(
+    kernel: &K,
+    commands: &[[f64; 4]],
+    out: BatchOutput<'_>,
+) -> Result<(), AllocError> {
+    validate(commands, &out)?;
     rows(kernel, commands, out);
+    Ok(())
 }
 
 /// Rows of a batch as lanes: `rows[i][j]` becomes `lanes[j].0[i]`.
@@ -232,6 +255,16 @@ struct Grouped<'a, T> {
     rest: Option<&'a mut [T]>,
 }
 
+impl<T> Grouped<'_, T> {
+    /// Group `g`, if this output is wanted (`g` is always in range: sizes were checked).
+    #[inline(always)]
+    fn group(&mut self, g: usize) -> Option<&mut [T; LANES]> {
+        self.groups
+            .as_deref_mut()
+            .and_then(|groups| groups.get_mut(g))
+    }
+}
+
 fn grouped<T>(s: Option<&mut [T]>) -> Grouped<'_, T> {
     match s {
         Some(s) => {
@@ -254,28 +287,23 @@ fn grouped<T>(s: Option<&mut [T]>) -> Grouped<'_, T> {
 fn rows<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
     let (mixer, bounds) = (kernel.mixer(), kernel.bounds());
     let (cmd_groups, rest) = commands.as_chunks::<LANES>();
-    let (omega, omega_sq) = (grouped(out.omega), grouped(out.omega_sq));
-    let (achieved, weights) = (grouped(out.achieved), grouped(out.weights));
-    let saturated = grouped(out.saturated);
-    let outputs = slots(omega.groups)
-        .zip(slots(omega_sq.groups))
-        .zip(slots(achieved.groups))
-        .zip(slots(weights.groups))
-        .zip(slots(saturated.groups));
-    for (group, ((((o, osq), ach), w), sat)) in cmd_groups.iter().zip(outputs) {
+    let (mut omega, mut omega_sq) = (grouped(out.omega), grouped(out.omega_sq));
+    let (mut achieved, mut weights) = (grouped(out.achieved), grouped(out.weights));
+    let mut saturated = grouped(out.saturated);
+    for (g, group) in cmd_groups.iter().enumerate() {
         let d = kernel.decide(to_lanes(group));
         let clipped_sq = clip_sq(bounds, d.omega_sq);
-        if let Some(o) = o {
+        if let Some(o) = omega.group(g) {
             *o = to_rows(&clipped_sq.map(Lanes::sqrt));
         }
-        if let Some(ach) = ach {
+        if let Some(ach) = achieved.group(g) {
             *ach = to_rows(&mixer.wrench(&clipped_sq));
         }
-        if let Some(w) = w {
+        if let Some(w) = weights.group(g) {
             *w = to_rows(&d.weights);
         }
         let clipped_rows = to_rows(&clipped_sq);
-        if let Some(sat) = sat {
+        if let Some(sat) = saturated.group(g) {
             let raw = to_rows(&d.omega_sq);
             for ((s, reduced), (clipped, raw)) in sat
                 .iter_mut()
@@ -285,7 +313,7 @@ fn rows<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
                 *s = reduced != 0.0 || (K::REPORTS_CLIPPING && *clipped != raw);
             }
         }
-        if let Some(osq) = osq {
+        if let Some(osq) = omega_sq.group(g) {
             *osq = clipped_rows;
         }
     }

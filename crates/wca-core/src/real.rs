@@ -124,7 +124,7 @@ impl Lanes {
     ) -> Self {
         let mut out = otherwise.0;
         for (((x, a), b), t) in out.iter_mut().zip(a.0).zip(b.0).zip(then.0) {
-            *x = select_unpredictable(keep(a, b), t, *x);
+            *x = if keep(a, b) { t } else { *x };
         }
         Self(out)
     }
@@ -137,11 +137,11 @@ impl Real for Lanes {
     }
     #[inline(always)]
     fn min(self, other: Self) -> Self {
-        self.zip(other, <f64 as Real>::min)
+        self.zip(other, |a, b| if a < b { a } else { b })
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
-        self.zip(other, <f64 as Real>::max)
+        self.zip(other, |a, b| if a > b { a } else { b })
     }
     #[inline(always)]
     fn abs(self) -> Self {
