@@ -1,6 +1,5 @@
 //! Batches: the output slices (each optional, so a caller pays only for what it reads), their
-//! checks, and the driver that runs a method's kernel `LANES` commands at a time, compiled
-//! for x86-64-v3 too and chosen at run time.
+//! checks, and the driver that runs a method's kernel `LANES` commands at a time.
 
 use crate::allocator::{allocate_one, check_finite, clip_sq, Allocation, Kernel};
 use crate::error::AllocError;
@@ -174,52 +173,10 @@ impl RowSlots<'_> {
     }
 }
 
-/// Every row of `commands` into `out`, `LANES` rows at a time through the same kernel,
-/// compiled for x86-64-v3 where the CPU has it (checked at run time, so the same build runs
-/// on every x86-64 CPU).
-#[allow(unsafe_code)]
-pub(crate) fn allocate_rows<K: Kernel>(
-    kernel: &K,
-    commands: &[[f64; 4]],
-    out: BatchOutput<'_>,
-) -> Result<(), AllocError> {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    if has_x86_64_v3() {
-        // SAFETY: `rows_v3` needs exactly the features `has_x86_64_v3` found on this CPU.
-        return unsafe { rows_v3(kernel, commands, out) };
-    }
-    checked_rows(kernel, commands, out)
-}
-
-/// Whether the CPU has every feature [`rows_v3`] is compiled for (x86-64-v3's).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
-fn has_x86_64_v3() -> bool {
-    use std::is_x86_feature_detected as has;
-    has!("avx")
-        && has!("avx2")
-        && has!("fma")
-        && has!("bmi1")
-        && has!("bmi2")
-        && has!("lzcnt")
-        && has!("movbe")
-        && has!("popcnt")
-        && has!("f16c")
-}
-
-/// [`checked_rows`] compiled for x86-64-v3 (AVX2, FMA, BMI1/2, ...).
-#[cfg(all(feature = "std", target_arch = "x86_64"))]
-#[target_feature(enable = "avx,avx2,fma,bmi1,bmi2,lzcnt,movbe,popcnt,f16c")]
-fn rows_v3<K: Kernel>(
-    kernel: &K,
-    commands: &[[f64; 4]],
-    out: BatchOutput<'_>,
-) -> Result<(), AllocError> {
-    checked_rows(kernel, commands, out)
-}
-
-/// The checks (the finiteness scan vectorises too), then every row.
+/// The checks (the finiteness scan vectorises too), then every row, `LANES` at a time
+/// through the same kernel.
 #[inline(always)]
-fn checked_rows<K: Kernel>(
+pub(crate) fn checked_rows<K: Kernel>(
     kernel: &K,
     commands: &[[f64; 4]],
     out: BatchOutput<'_>,

@@ -1,5 +1,6 @@
-use crate::allocator::{allocate_one, Allocation, Allocator, Decision, Kernel};
-use crate::batch::{allocate_rows, BatchOutput};
+use crate::allocator::{Allocation, Allocator, Decision, Kernel};
+use crate::batch::BatchOutput;
+use crate::dispatch;
 use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
 use crate::real::Real;
@@ -50,13 +51,13 @@ impl Allocator for Cca {
     }
     #[inline]
     fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        allocate_one(self, command)
+        dispatch::one(self, command)
     }
     fn allocate_batch(
         &self,
         commands: &[[f64; 4]],
         out: BatchOutput<'_>,
     ) -> Result<(), AllocError> {
-        allocate_rows(self, commands, out)
+        dispatch::rows(self, commands, out)
     }
 }

@@ -30,6 +30,7 @@ mod allocator;
 mod attainable;
 mod batch;
 mod cca;
+mod dispatch;
 mod error;
 mod math;
 mod mixer;

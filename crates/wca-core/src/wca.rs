@@ -1,8 +1,9 @@
 use core::str::FromStr;
 
-use crate::allocator::{allocate_one, Allocation, Allocator, Decision, Kernel};
+use crate::allocator::{Allocation, Allocator, Decision, Kernel};
 use crate::attainable::{alpha, beta, ThrustEnvelope};
-use crate::batch::{allocate_rows, BatchOutput};
+use crate::batch::BatchOutput;
+use crate::dispatch;
 use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
 use crate::real::Real;
@@ -192,13 +193,13 @@ impl Allocator for Wca {
     }
     #[inline]
     fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        allocate_one(self, command)
+        dispatch::one(self, command)
     }
     fn allocate_batch(
         &self,
         commands: &[[f64; 4]],
         out: BatchOutput<'_>,
     ) -> Result<(), AllocError> {
-        allocate_rows(self, commands, out)
+        dispatch::rows(self, commands, out)
     }
 }
