@@ -79,7 +79,7 @@ impl PyBatchAllocation {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let rebuild = py.import("alloc._alloc")?.getattr("_batch_allocation")?;
+        let rebuild = crate::values::unpickler(py, "_batch_allocation")?;
         let state = self.arrays().map(|a| a.as_ref().map(|a| a.clone_ref(py)));
         Ok((rebuild, (state, self.rows).into_pyobject(py)?))
     }

@@ -8,7 +8,7 @@ use wca_core::{Allocation, Allocator, Cca, Hexacopter, Reachable, Wca, WcaMode, 
 use crate::args::{choice, command, instance, real, real_or};
 use crate::batch::{allocate_batch, PyBatchAllocation};
 use crate::errors::{guarded, Result};
-use crate::hashing::hash_floats;
+use crate::values::hash_floats;
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
 
@@ -180,7 +180,7 @@ impl PyAllocation {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = &self.0;
-        let rebuild = py.import("alloc._alloc")?.getattr("_allocation")?;
+        let rebuild = crate::values::unpickler(py, "_allocation")?;
         let state = (r.omega, r.omega_sq, r.achieved, r.weights, r.saturated);
         Ok((rebuild, state.into_pyobject(py)?))
     }
@@ -489,7 +489,7 @@ impl PyReachable {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = &self.0;
-        let rebuild = py.import("alloc._alloc")?.getattr("_reachable")?;
+        let rebuild = crate::values::unpickler(py, "_reachable")?;
         let state = (
             r.thrust,
             r.alpha,

@@ -13,10 +13,10 @@ mod args;
 mod batch;
 mod buffers;
 mod errors;
-mod hashing;
 mod hexa;
 mod tilt;
 mod tilt_alloc;
+mod values;
 
 #[pymodule]
 fn _alloc(m: &Bound<'_, PyModule>) -> PyResult<()> {

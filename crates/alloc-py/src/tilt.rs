@@ -8,7 +8,7 @@ use tilt_qp::{Rotor, TiltRotorVehicle};
 
 use crate::args::{describe, instance, integer, matrix, real, vector};
 use crate::errors::{guarded, Error, Result};
-use crate::hashing::hash_floats;
+use crate::values::hash_floats;
 
 /// One vectoring rotor (docs/conventions.md, section 2).
 ///

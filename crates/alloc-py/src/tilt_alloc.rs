@@ -99,7 +99,7 @@ impl PyTiltAllocation {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = &self.0;
-        let rebuild = py.import("alloc._alloc")?.getattr("_tilt_allocation")?;
+        let rebuild = crate::values::unpickler(py, "_tilt_allocation")?;
         let state = (
             r.omega.clone(),
             r.tilt.clone(),
@@ -197,7 +197,7 @@ impl PyTiltBatch {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let rebuild = py.import("alloc._alloc")?.getattr("_tilt_batch")?;
+        let rebuild = crate::values::unpickler(py, "_tilt_batch")?;
         let state = (
             self.omega.clone_ref(py),
             self.tilt.clone_ref(py),

@@ -1,6 +1,14 @@
-//! `__hash__` for value types made of floats, consistent with their `==`.
+//! What value types share: `__hash__` consistent with `==`, and the module function that
+//! rebuilds one in `__reduce__`.
 
 use std::hash::{DefaultHasher, Hash, Hasher};
+
+use pyo3::prelude::*;
+
+/// The private function of `alloc._alloc` that rebuilds a value from its `__reduce__` state.
+pub(crate) fn unpickler<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("alloc._alloc")?.getattr(name)
+}
 
 /// A hash of `values` such that equal values (`-0.0 == 0.0` included) hash equally.
 pub(crate) fn hash_floats(values: &[f64]) -> u64 {
