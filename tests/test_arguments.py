@@ -164,3 +164,30 @@ def test_dates_are_not_thrusts():
         alloc.reachable(hexa, datetime.datetime(2020, 1, 1))
     with pytest.raises(alloc.InvalidParameterError, match="thrust"):
         alloc.reachable(hexa, np.datetime64("2020-01-01"))
+
+
+def misaligned(rows, columns):
+    """A C-contiguous float64 array whose data starts one byte off alignment."""
+    raw = np.zeros(rows * columns * 8 + 1, dtype=np.uint8)
+    a = np.frombuffer(raw.data, dtype=np.float64, count=rows * columns, offset=1)
+    a = a.reshape(rows, columns)
+    assert a.flags.c_contiguous and not a.flags.aligned
+    return a
+
+
+def test_misaligned_arrays_are_read_like_any_other():
+    wca = alloc.WCA(alloc.Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
+    V = misaligned(10, 4)
+    V[:] = [30.0, 1.0, -0.5, 0.01]
+    expected = wca.allocate([30.0, 1.0, -0.5, 0.01]).omega
+    np.testing.assert_array_equal(wca.allocate_batch(V).omega, np.tile(expected, (10, 1)))
+    np.testing.assert_array_equal(wca.allocate(V[0]).omega, expected)
+    veh = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    U = misaligned(3, 6)
+    U[:] = [0.0, 0.0, 4.905, 0.0, 0.0, 0.0]
+    pinv = alloc.TiltPseudoInverse(veh)
+    assert list(pinv.allocate_batch(U).status) == ["solved"] * 3
+    assert pinv.allocate(U[0]).status == "solved"
+    W = misaligned(1, 6)
+    W[:] = 1.0
+    assert alloc.TiltAllocator(veh, wrench_weights=W[0]).allocate(U[0]).status == "solved"

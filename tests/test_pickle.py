@@ -138,3 +138,18 @@ def test_allocators_cross_process_boundaries():
             remote = pool.submit(_allocate_rows, allocator, rows).result(timeout=120)
             for got, expected in zip(remote, _allocate_rows(make(), rows)):
                 np.testing.assert_array_equal(got, expected)
+
+
+def test_protocol_5_with_out_of_band_buffers():
+    """Arrays pickled out of band come back read-only; the result still unpickles, and is
+    refused only if then passed as out= (which needs writeable arrays)."""
+    wca = alloc.WCA(HEXA, yaw_reserve=0.05)
+    batch = wca.allocate_batch(V, fields=("omega", "saturated"))
+    buffers = []
+    data = pickle.dumps(batch, protocol=5, buffer_callback=buffers.append)
+    assert buffers, "NumPy arrays pickle out of band under protocol 5"
+    again = pickle.loads(data, buffers=[bytes(b.raw()) for b in buffers])  # read-only copies
+    np.testing.assert_array_equal(again.omega, batch.omega)
+    assert again.weights is None
+    with pytest.raises(alloc.InvalidInputError, match="read-only"):
+        wca.allocate_batch(V, out=again)

@@ -46,7 +46,7 @@ fn numpy_attr<'py>(
 }
 
 static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-static NP_CONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static NP_REQUIRE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static NP_INTEGER: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static NP_FLOATING: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static NP_BOOL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
@@ -150,7 +150,7 @@ pub(crate) fn choice(
         })
 }
 
-/// `ob` as a C-contiguous float64 NumPy array, if it holds real numbers (a NumPy array of
+/// `ob` as a C-contiguous, aligned float64 NumPy array, if it holds real numbers (a NumPy array of
 /// kind bool, signed or unsigned integer or float, or anything `numpy.asarray` turns into one).
 /// Complex numbers, strings, bytes, dates and objects are refused: `Err` holds the reason.
 fn real_array<'py>(ob: &Bound<'py, PyAny>) -> std::result::Result<Bound<'py, PyAny>, String> {
@@ -185,9 +185,10 @@ fn real_array<'py>(ob: &Bound<'py, PyAny>) -> std::result::Result<Bound<'py, PyA
         return Err(format!("it must hold real numbers, got dtype {shown}"));
     }
     let shape = format!("{:?}", untyped.shape());
-    numpy_attr(&NP_CONTIGUOUS, py, "ascontiguousarray")
+    // C order and aligned (`ascontiguousarray` keeps a misaligned buffer as it is).
+    numpy_attr(&NP_REQUIRE, py, "require")
         .map_err(|e| PyErr::from(e).to_string())?
-        .call1((array, "float64"))
+        .call1((array, "float64", "CA"))
         .map_err(|e| {
             format!(
                 "its values of shape {shape} cannot be read as float64 ({})",
@@ -360,7 +361,7 @@ pub(crate) fn commands<'py, const N: usize>(
         ))
     };
     let array = match ob.cast::<PyArray2<f64>>() {
-        Ok(a) if a.is_c_contiguous() => a.clone().into_any(),
+        Ok(a) if a.is_c_contiguous() && a.is_aligned() => a.clone().into_any(),
         _ => real_array(ob).map_err(fail)?,
     };
     match array.cast::<PyArray2<f64>>() {
@@ -439,4 +440,13 @@ pub(crate) fn instance<'py, T: pyo3::PyClass + pyo3::PyTypeCheck>(
     ob.cast::<T>()
         .cloned()
         .map_err(|_| Error::parameter(format!("{name} must be {what}, got {}", describe(ob))))
+}
+
+/// `numpy.asarray(values, dtype)`, with NumPy's function looked up once.
+pub(crate) fn asarray<'py>(
+    values: impl IntoPyObject<'py>,
+    dtype: &str,
+    py: Python<'py>,
+) -> Result<Bound<'py, PyAny>> {
+    Ok(numpy_attr(&NP_ASARRAY, py, "asarray")?.call1((values, dtype))?)
 }

@@ -3,12 +3,12 @@
 //! GIL released, in stretches between which Ctrl-C is honoured.
 
 use numpy::ndarray::Dimension;
-use numpy::{Element, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn};
+use numpy::{Element, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use wca_core::{Allocator, BatchOutput};
 
-use crate::args::{any_overlap, byte_range, choice, commands, describe, instance, out_array};
+use crate::args::{any_overlap, byte_range, choice, commands, describe, out_array};
 use crate::buffers::zeros;
 use crate::errors::{guarded, Error, Result};
 
@@ -84,13 +84,11 @@ impl PyBatchAllocation {
         Ok((rebuild, (state, self.rows).into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
-        let held: Vec<&str> = FIELDS
-            .iter()
-            .zip(self.held())
-            .filter(|(_, h)| *h)
-            .map(|((name, _), _)| *name)
-            .collect();
-        format!("BatchAllocation(rows={}, fields={held:?})", self.rows)
+        format!(
+            "BatchAllocation(rows={}, fields={:?})",
+            self.rows,
+            field_names(self.held())
+        )
     }
 }
 
@@ -186,24 +184,57 @@ impl<'py> Outputs<'py> {
     }
 }
 
-/// Unpickles a `BatchAllocation`, checking its arrays as `out=` would.
+/// Unpickles a `BatchAllocation`: each array of its dtype and shape (an unpickled array
+/// may be read-only; `out=` checks the rest when it is used), at least one of them.
 #[pyfunction]
 fn _batch_allocation(
     py: Python<'_>,
     arrays: [Option<Py<PyAny>>; 5],
     rows: usize,
 ) -> Result<PyBatchAllocation> {
+    for (array, (field, columns)) in arrays.iter().zip(FIELDS) {
+        if let Some(array) = array {
+            let expected = shape(rows, columns);
+            let fits = if field == "saturated" {
+                array
+                    .bind(py)
+                    .cast::<PyArrayDyn<bool>>()
+                    .is_ok_and(|a| a.shape() == expected)
+            } else {
+                array
+                    .bind(py)
+                    .cast::<PyArrayDyn<f64>>()
+                    .is_ok_and(|a| a.shape() == expected)
+            };
+            if !fits {
+                return Err(Error::input(format!(
+                    "a pickled BatchAllocation's {field} is not of shape {expected:?}"
+                )));
+            }
+        }
+    }
+    if arrays.iter().all(Option::is_none) {
+        return Err(Error::input("a pickled BatchAllocation holds no array"));
+    }
     let [omega, omega_sq, achieved, weights, saturated] = arrays;
-    let b = PyBatchAllocation {
+    Ok(PyBatchAllocation {
         omega,
         omega_sq,
         achieved,
         weights,
         saturated,
         rows,
-    };
-    Outputs::of(py, &b, rows)?;
-    Ok(b)
+    })
+}
+
+/// The names of the outputs `held` marks.
+fn field_names(held: [bool; 5]) -> Vec<&'static str> {
+    FIELDS
+        .iter()
+        .zip(held)
+        .filter(|(_, h)| *h)
+        .map(|((name, _), _)| *name)
+        .collect()
 }
 
 /// Which outputs `fields` asks for: None for all, else a sequence of their names.
@@ -288,12 +319,12 @@ pub(crate) fn allocate_batch(
                 (Py::new(py, outputs.to_result(rows))?, outputs)
             }
             Some(ob) => {
-                let b = instance::<PyBatchAllocation>(
-                    ob,
-                    "out",
-                    "a BatchAllocation returned by allocate_batch",
-                )
-                .map_err(|e| Error::input(PyErr::from(e).to_string()))?;
+                let b = ob.cast::<PyBatchAllocation>().cloned().map_err(|_| {
+                    Error::input(format!(
+                        "out must be a BatchAllocation returned by allocate_batch, got {}",
+                        describe(ob)
+                    ))
+                })?;
                 let held = b.get().held();
                 if b.get().rows != rows {
                     return Err(Error::input(format!(
@@ -303,8 +334,9 @@ pub(crate) fn allocate_batch(
                 }
                 if fields.is_some_and(|f| !f.is_none()) && held != wanted {
                     return Err(Error::input(format!(
-                        "out holds the fields {}, not those asked for",
-                        b.get().__repr__()
+                        "out holds the fields {:?}, the call asks for {:?}",
+                        field_names(held),
+                        field_names(wanted)
                     )));
                 }
                 let outputs = Outputs::of(py, b.get(), rows)?;

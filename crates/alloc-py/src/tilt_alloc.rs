@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use tilt_qp::{
     ThrustSet, TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed,
-    TiltSettings, TiltStatus,
+    TiltRotorVehicle, TiltSettings, TiltStatus,
 };
 
 use crate::args::{
@@ -296,10 +296,7 @@ impl TiltColumns {
             .iter()
             .map(|s| PyString::intern(py, s))
             .collect();
-        let status = py
-            .import("numpy")?
-            .getattr("asarray")?
-            .call1((names, "U"))?;
+        let status = crate::args::asarray(names, "U", py)?;
         Ok(PyTiltBatch {
             omega: Array2::from_shape_vec((rows, n), self.omega)
                 .map_err(shape)?
@@ -350,10 +347,12 @@ fn tilt_one<A: TiltAllocate + Send>(
     })
 }
 
-/// Every row of a batch, in stretches of at most `STRETCH` without the GIL; between them a
-/// pending Ctrl-C raises `KeyboardInterrupt`, with the allocator left between two rows.
+/// Every row of a batch, in stretches of at most `STRETCH` without the GIL, each holding the
+/// allocator's lock; between them a pending Ctrl-C raises `KeyboardInterrupt`, with the
+/// allocator left between two rows (and another thread's call may run there).
 fn tilt_many<A: TiltAllocate + Send>(
     allocator: &Mutex<A>,
+    n: usize,
     ob: &Bound<'_, PyAny>,
 ) -> Result<PyTiltBatch> {
     guarded(|| {
@@ -364,7 +363,6 @@ fn tilt_many<A: TiltAllocate + Send>(
         // Every row is checked before the first solve, so a bad batch leaves the allocator's
         // state (its previous solution) as it was.
         tilt_qp::check_wrenches(wrenches)?;
-        let n = lock(allocator).vehicle().len();
         let mut cols = TiltColumns::with_rows(rows, n)?;
         let mut done = 0;
         while done < rows {
@@ -486,7 +484,12 @@ macro_rules! solver_allocator {
     ($class:ident, $name:literal, $inner:ident, $doc:literal) => {
         #[doc = $doc]
         #[pyclass(frozen, name = $name, module = "alloc._alloc")]
-        pub(crate) struct $class(Mutex<$inner>);
+        pub(crate) struct $class {
+            /// The solver state; the vehicle and settings are read without the lock.
+            solver: Mutex<$inner>,
+            vehicle: TiltRotorVehicle,
+            settings: TiltSettings,
+        }
 
         #[pymethods]
         impl $class {
@@ -529,45 +532,49 @@ macro_rules! solver_allocator {
                     refinement,
                 }
                 .read()?;
-                let inner = guarded(|| Ok($inner::new(vehicle.get().0.clone(), settings)?))?;
-                Ok(Self(Mutex::new(inner)))
+                let vehicle = vehicle.get().0.clone();
+                let inner = guarded(|| Ok($inner::new(vehicle.clone(), settings.clone())?))?;
+                Ok(Self {
+                    solver: Mutex::new(inner),
+                    vehicle,
+                    settings,
+                })
             }
             /// "soc" (the exact cone) or "polytope".
             #[getter]
             fn thrust_set(&self) -> &'static str {
-                lock(&self.0).settings().thrust_set.name()
+                self.settings.thrust_set.name()
             }
             /// The TiltRotorVehicle allocated for.
             #[getter]
             fn vehicle(&self) -> PyTiltRotorVehicle {
-                PyTiltRotorVehicle(lock(&self.0).vehicle().clone())
+                PyTiltRotorVehicle(self.vehicle.clone())
             }
             /// Allocates one wrench [fx, fy, fz, tx, ty, tz] (N, N·m): a TiltAllocation. Not
             /// producible is not an error: the fallback's closest wrench, status "saturated".
             fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyTiltAllocation> {
-                tilt_one(&self.0, command)
+                tilt_one(&self.solver, command)
             }
             /// Allocates every row of `commands` (shape (k, 6)) in order, as `allocate` would
-            /// one after the other: a TiltBatchAllocation. Ctrl-C interrupts it between rows.
+            /// one after the other: a TiltBatchAllocation. Ctrl-C interrupts it between rows;
+            /// another thread sharing this allocator may run between its 20 ms stretches.
             fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> Result<PyTiltBatch> {
-                tilt_many(&self.0, commands)
+                tilt_many(&self.solver, self.vehicle.len(), commands)
             }
             fn __getnewargs_ex__<'py>(
                 &self,
                 py: Python<'py>,
             ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-                let allocator = lock(&self.0);
-                let kwargs = settings_kwargs(py, allocator.settings())?;
-                let vehicle = PyTiltRotorVehicle(allocator.vehicle().clone());
+                let kwargs = settings_kwargs(py, &self.settings)?;
+                let vehicle = PyTiltRotorVehicle(self.vehicle.clone());
                 Ok((PyTuple::new(py, [vehicle])?, kwargs))
             }
             fn __repr__(&self) -> String {
-                let allocator = lock(&self.0);
                 format!(
                     "{}(TiltRotorVehicle(n={}), thrust_set={:?})",
                     $name,
-                    allocator.vehicle().len(),
-                    allocator.settings().thrust_set.name()
+                    self.vehicle.len(),
+                    self.settings.thrust_set.name()
                 )
             }
         }
@@ -612,35 +619,40 @@ threading as TiltAllocator. On a solver failure the previous command is kept.
 
 /// The pseudo-inverse allocator the tilt paper compares with: x = Γ⁺ u, then speeds and
 /// tilts clipped to their limits ("saturated" when a clip acted or the wrench is missed).
-/// Thread-safe and picklable.
+/// Thread-safe (its scratch buffer is locked per call) and picklable.
 ///
 /// >>> pinv = TiltPseudoInverse(TiltRotorVehicle.nery_bezerra_santos())
 /// >>> pinv.allocate([0.0, 0.0, 4.905, 0.0, 0.0, 0.0]).status
 /// 'solved'
 #[pyclass(frozen, name = "TiltPseudoInverse", module = "alloc._alloc")]
-pub(crate) struct PyTiltPseudoInverse(Mutex<TiltPseudoInverse>);
+pub(crate) struct PyTiltPseudoInverse {
+    solver: Mutex<TiltPseudoInverse>,
+    vehicle: TiltRotorVehicle,
+}
 
 #[pymethods]
 impl PyTiltPseudoInverse {
     #[new]
     fn new(vehicle: &Bound<'_, PyAny>) -> Result<Self> {
         let vehicle = instance::<PyTiltRotorVehicle>(vehicle, "vehicle", "a TiltRotorVehicle")?;
-        Ok(Self(Mutex::new(TiltPseudoInverse::new(
-            vehicle.get().0.clone(),
-        ))))
+        let vehicle = vehicle.get().0.clone();
+        Ok(Self {
+            solver: Mutex::new(TiltPseudoInverse::new(vehicle.clone())),
+            vehicle,
+        })
     }
     /// The TiltRotorVehicle allocated for.
     #[getter]
     fn vehicle(&self) -> PyTiltRotorVehicle {
-        PyTiltRotorVehicle(lock(&self.0).vehicle().clone())
+        PyTiltRotorVehicle(self.vehicle.clone())
     }
     /// Allocates one wrench [fx, fy, fz, tx, ty, tz]: a TiltAllocation.
     fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyTiltAllocation> {
-        tilt_one(&self.0, command)
+        tilt_one(&self.solver, command)
     }
     /// Allocates every row of `commands` (shape (k, 6)): a TiltBatchAllocation.
     fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> Result<PyTiltBatch> {
-        tilt_many(&self.0, commands)
+        tilt_many(&self.solver, self.vehicle.len(), commands)
     }
     fn __getnewargs__(&self) -> (PyTiltRotorVehicle,) {
         (self.vehicle(),)
@@ -648,7 +660,7 @@ impl PyTiltPseudoInverse {
     fn __repr__(&self) -> String {
         format!(
             "TiltPseudoInverse(TiltRotorVehicle(n={}))",
-            lock(&self.0).vehicle().len()
+            self.vehicle.len()
         )
     }
 }
