@@ -376,7 +376,8 @@ fn tilt_many<A: TiltAllocate + Send>(
                     allocator.allocate_into(u, &mut out)?;
                     cols.push(&out);
                     solved += 1;
-                    if start.elapsed() >= STRETCH {
+                    // The clock every few rows: a pseudo-inverse row costs only ~0.3 µs.
+                    if solved % 8 == 0 && start.elapsed() >= STRETCH {
                         break;
                     }
                 }
