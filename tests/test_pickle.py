@@ -19,15 +19,15 @@ U = np.array(
     [[0.0, 0.0, 4.905, 0.0, 0.0, 0.0], [0.5, -0.3, 6.0, 0.05, 0.0, 0.01], [0, 0, 60, 1, 1, 1]]
 )
 
-ROTOR = alloc.Rotor(
-    [0.25, 0.0, 0.0],
-    kf=2.5e-5,
-    kt=5e-7,
-    omega_min=100.0,
-    omega_max=500.0,
-    tilt_max=math.pi / 3,
-    spin=-1,
-)
+ROTOR_LIMITS = {
+    "kf": 2.5e-5,
+    "kt": 5e-7,
+    "omega_min": 100.0,
+    "omega_max": 500.0,
+    "tilt_max": math.pi / 3,
+    "spin": -1,
+}
+ROTOR = alloc.Rotor([0.25, 0.0, 0.0], **ROTOR_LIMITS)
 
 ALLOCATORS = [
     lambda: alloc.WCA(HEXA, yaw_reserve=0.05, mode="edge"),
@@ -80,15 +80,7 @@ def test_values_round_trip_equal_and_hash(trip):
 
 
 def test_equal_values_hash_equally():
-    zero = alloc.Rotor(
-        [0.25, 0.0, -0.0],
-        kf=2.5e-5,
-        kt=5e-7,
-        omega_min=100.0,
-        omega_max=500.0,
-        tilt_max=math.pi / 3,
-        spin=-1,
-    )
+    zero = alloc.Rotor([0.25, 0.0, -0.0], **ROTOR_LIMITS)  # -0.0 == 0.0
     assert zero == ROTOR and hash(zero) == hash(ROTOR)
     other = alloc.Hexacopter(
         mu=HEXA.mu, kappa=HEXA.kappa, arm=0.3, omega_min=HEXA.omega_min, omega_max=HEXA.omega_max
