@@ -328,42 +328,65 @@ def render(results: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def plot(results: dict[str, Any], path: Path) -> None:
-    import matplotlib
+def figure(results: dict[str, Any]) -> Any:
+    """Time per command against batch size (hexacopter) and rotor count (vectoring rotors)."""
+    from alloc import plotstyle as ps
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    plt = ps.pyplot()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.4))
     batch = results["hexa_batch"]
     rows = [r["rows"] for r in batch]
-    a.loglog(rows, [r["wca_ns_per_row"] for r in batch], "o-", label="alloc.WCA.allocate_batch")
-    a.loglog(rows, [r["wca_out_ns_per_row"] for r in batch], "^-", label="… with out= reused")
+    wca = ps.colour("wca")
+    a.loglog(
+        rows, [r["wca_ns_per_row"] for r in batch], "o-", color=wca, label="WCA allocate_batch"
+    )
+    a.loglog(
+        rows,
+        [r["wca_out_ns_per_row"] for r in batch],
+        "^--",
+        color=wca,
+        label="WCA allocate_batch, out= reused",
+    )
     a.loglog(
         rows,
         [r["numpy_pinv_clip_s"] / r["rows"] * 1e9 for r in batch],
-        "s--",
-        label="NumPy pinv+clip+sqrt",
+        "s:",
+        color=ps.BASELINE,
+        label="NumPy pinv+clip+sqrt (baseline)",
     )
-    a.set_xlabel("batch size")
-    a.set_ylabel("ns per command")
-    a.legend()
+    a.set_title("planar hexacopter, batches from Python", fontsize=10)
+    a.set_xlabel("batch size [rows]")
+    a.set_ylabel("time per command [ns]")
+    ps.legend(a)
     a.grid(True, which="both", alpha=0.3)
     counts = results["tilt_rotor_count"]
     ns = [r["n"] for r in counts]
-    for key, label in (
-        ("soc", "soc"),
-        ("soc_no_shortcut", "soc, shortcut off"),
-        ("polytope8", "polytope (8)"),
+    for key, text, style in (
+        ("soc", "proposed, cone", "o-"),
+        ("soc_no_shortcut", "proposed, cone, shortcut off", "^--"),
+        ("polytope8", "proposed, polytope (8)", "s:"),
     ):
-        b.plot(ns, [r[f"{key}_median_us"] for r in counts], "o-", label=label)
+        b.plot(
+            ns,
+            [r[f"{key}_median_us"] for r in counts],
+            style,
+            color=ps.colour("proposed"),
+            label=text,
+        )
+    b.set_title("vectoring rotors, one command from Python", fontsize=10)
     b.set_xlabel("rotors n")
-    b.set_ylabel("median µs per command")
-    b.legend()
+    b.set_ylabel("median time per command [µs]")
+    ps.legend(b)
     b.grid(True, alpha=0.3)
-    fig.tight_layout()
+    return ps.finish(fig, "alloc timings (this machine, one run; ratios in bench.md)")
+
+
+def plot(results: dict[str, Any], path: Path) -> None:
+    from alloc import plotstyle
+
+    fig = figure(results)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
+    plotstyle.pyplot().close(fig)
 
 
 def run(out: str, quick: bool = False) -> dict[str, Any]:

@@ -5,6 +5,7 @@ Table 1 vehicle."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -34,30 +35,46 @@ def examples(hexa: alloc.Hexacopter) -> str:
     return "\n".join(lines)
 
 
-def plot_hexagons(hexa: alloc.Hexacopter, path: Path) -> None:
-    import matplotlib
+#: Fractions of the thrust range at which `hexagons_figure` draws the attainable sets.
+HEXAGON_THRUSTS = (0.15, 0.3, 0.5, 0.75)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    thrusts = np.array([0.15, 0.3, 0.5, 0.75]) * (hexa.thrust_max - hexa.thrust_min)
-    thrusts += hexa.thrust_min
-    fig, axes = plt.subplots(1, len(thrusts), figsize=(4 * len(thrusts), 4.2), sharey=True)
+def hexagons_figure(hexa: alloc.Hexacopter, yaw_reserve: float = YAW_RESERVE) -> Any:
+    """Figs. 19 and 21: the attainable (L, M) of WCA and CCA at N = 0, with the yaw reserve
+    WCA is run with (it shrinks the thrust range, hence both hexagons), at a few thrusts.
+    One scale for every panel, so sizes compare across thrusts."""
+    from alloc import plotstyle as ps
+
+    plt = ps.pyplot()
+    span = hexa.thrust_max - hexa.thrust_min
+    thrusts = [hexa.thrust_min + f * span for f in HEXAGON_THRUSTS]
+    fig, axes = plt.subplots(
+        1, len(thrusts), figsize=(3.6 * len(thrusts), 4.4), sharex=True, sharey=True
+    )
     for ax, t in zip(axes, thrusts):
-        r = alloc.reachable(hexa, float(t))
-        for verts, label, style in ((r.wca_vertices, "WCA", "-"), (r.cca_vertices, "CCA", "--")):
+        r = alloc.reachable(hexa, float(t), yaw_reserve=yaw_reserve)
+        for verts, name, style in ((r.wca_vertices, "wca", "-"), (r.cca_vertices, "cca", "--")):
             closed = np.vstack([verts, verts[:1]])
-            ax.plot(closed[:, 0], closed[:, 1], style, label=label)
-        ax.set_title(f"T = {t:.1f} N")
+            ax.plot(closed[:, 0], closed[:, 1], style, color=ps.colour(name), label=ps.label(name))
+        ax.set_title(f"T = {t:.1f} N", fontsize=10)
         ax.set_xlabel("roll torque L [N·m]")
-        ax.set_aspect("equal")
+        ax.set_ylabel("pitch torque M [N·m]")
+        ps.equal_aspect(ax)
         ax.grid(True, alpha=0.3)
-    axes[0].set_ylabel("pitch torque M [N·m]")
-    axes[0].legend()
-    fig.suptitle("Attainable (L, M) at N = 0: WCA reaches every physically producible torque")
-    fig.tight_layout()
+        ps.legend(ax, loc="upper right")
+    return ps.finish(
+        fig,
+        "attainable (L, M) at N = 0, Table 1 vehicle, WCA yaw reserve"
+        f" {yaw_reserve:g} N·m: WCA reaches every physically producible torque",
+    )
+
+
+def plot_hexagons(hexa: alloc.Hexacopter, path: Path) -> None:
+    from alloc import plotstyle
+
+    fig = hexagons_figure(hexa, YAW_RESERVE)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotstyle.pyplot().close(fig)
 
 
 def run(out: str) -> None:

@@ -74,6 +74,7 @@ def evaluate(allocate: Callable[[np.ndarray], Any], wrenches: np.ndarray) -> dic
         "violations": int(violations),
         "force_error": _relative(err[:, :3], wrenches[:, :3]),
         "torque_error": _relative(err[:, 3:], wrenches[:, 3:]),
+        "p99_time_s": float(np.percentile(times, 99)),
         "max_time_s": float(np.max(times)),
         "mean_time_s": float(np.mean(times)),
         "statuses": statuses,

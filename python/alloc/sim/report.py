@@ -7,8 +7,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from alloc.sim.scenarios import HEXA_SCENARIOS, TILT_SCENARIOS, SimResult, run_scenario
 
 HEXA_ALLOCATORS = ("cca", "wca")
@@ -16,12 +14,20 @@ TILT_ALLOCATORS = ("proposed", "relaxed", "pseudo-inverse")
 QUICK = {"duration": 6.0, "dt": 2e-3, "record_every": 5}
 
 
-def run_all(quick: bool = False, log: Any = print) -> dict[tuple[str, str], SimResult]:
-    jobs = [(s, a) for s in HEXA_SCENARIOS for a in HEXA_ALLOCATORS]
-    jobs += [(s, a) for s in TILT_SCENARIOS for a in TILT_ALLOCATORS]
+#: Every (scenario, allocator) run of the report, in order.
+JOBS = [(s, a) for s in HEXA_SCENARIOS for a in HEXA_ALLOCATORS] + [
+    (s, a) for s in TILT_SCENARIOS for a in TILT_ALLOCATORS
+]
+
+
+def run_all(
+    quick: bool = False, log: Any = print, seconds: dict[tuple[str, str], float] | None = None
+) -> dict[tuple[str, str], SimResult]:
+    """Every run of `JOBS`; the CPU time of each (s, this process) goes into `seconds`
+    if given: unlike wall time, it does not grow with other work on the machine."""
     results = {}
-    for i, (scenario, allocator) in enumerate(jobs, 1):
-        start = time.perf_counter()
+    for i, (scenario, allocator) in enumerate(JOBS, 1):
+        start, cpu = time.perf_counter(), time.process_time()
         overrides = dict(QUICK) if quick else {}
         if quick and "failures" in HEXA_SCENARIOS.get(scenario, {}):
             overrides["duration"] = 9.0  # past the failure at 5 s
@@ -29,7 +35,9 @@ def run_all(quick: bool = False, log: Any = print) -> dict[tuple[str, str], SimR
         results[scenario, allocator] = r
         crash = f", crashed ({r.metrics['crash_reason']})" if r.metrics["crashed"] else ""
         took = time.perf_counter() - start
-        log(f"[{i:2d}/{len(jobs)}] {scenario:<12} {allocator:<15} {took:5.1f} s{crash}")
+        if seconds is not None:
+            seconds[scenario, allocator] = time.process_time() - cpu
+        log(f"[{i:2d}/{len(JOBS)}] {scenario:<12} {allocator:<15} {took:5.1f} s{crash}")
     return results
 
 
@@ -61,12 +69,16 @@ def metrics_table(results: dict[tuple[str, str], SimResult]) -> str:
     return "\n".join(lines)
 
 
-def _m(results: dict[tuple[str, str], SimResult], scenario: str, allocator: str, key: str) -> Any:
-    return results[scenario, allocator].metrics[key]
+Metrics = dict[tuple[str, str], dict[str, Any]]
 
 
-def claims(results: dict[tuple[str, str], SimResult]) -> str:
-    """Each paper claim next to what we measured, with a plain verdict."""
+def _m(results: Metrics, scenario: str, allocator: str, key: str) -> Any:
+    return results[scenario, allocator][key]
+
+
+def claims(results: Metrics) -> str:
+    """Each paper claim next to what we measured, with a plain verdict, from the `metrics`
+    of every run (keyed `(scenario, allocator)`)."""
     rows = []
 
     def ratio(s: str) -> float:
@@ -144,7 +156,13 @@ def claims(results: dict[tuple[str, str], SimResult]) -> str:
         ("failure-1-4", "cca"): False,
         ("failure-1-3", "cca"): False,
     }
-    text = "; ".join(f"{s} {a}: {'survives' if survive[s, a] else 'crashes'}" for (s, a) in survive)
+
+    def fate(s: str, a: str) -> str:
+        if survive[s, a]:
+            return "survives"
+        return f"crashes at {_m(results, s, a, 'crash_time'):.1f} s"
+
+    text = "; ".join(f"{s} {a.upper()}: {fate(s, a)}" for (s, a) in survive)
     same = [k for k in paper if paper[k] == survive[k]]
     rows.append(
         (
@@ -172,131 +190,18 @@ def claims(results: dict[tuple[str, str], SimResult]) -> str:
 
 
 def figures(results: dict[tuple[str, str], SimResult], out: Path) -> list[str]:
-    import matplotlib
+    """Draws every figure of `alloc.sim.figures` and the demo's hexagons into `out`."""
+    from alloc import Hexacopter, plotstyle
+    from alloc.demo import YAW_RESERVE, hexagons_figure
+    from alloc.sim.figures import FIGURES
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from alloc import Hexacopter
-    from alloc.demo import plot_hexagons
-
-    names = []
-
-    def save(fig: Any, name: str) -> None:
-        fig.tight_layout()
+    plt = plotstyle.pyplot()
+    drawn = {name: draw(results) for name, draw in FIGURES.items()}
+    drawn["hexagons.png"] = hexagons_figure(Hexacopter.ducard_hua_2023(), YAW_RESERVE)
+    for name, fig in drawn.items():
         fig.savefig(out / name, dpi=110)
         plt.close(fig)
-        names.append(name)
-
-    # Figs. 22–23: position errors in wind.
-    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
-    for a, style in zip(HEXA_ALLOCATORS, ("-", "--")):
-        r = results["wind", a]
-        err = r.position - r.position_ref
-        for k, label in enumerate(("north", "east", "down")):
-            axes[k].plot(r.time, err[:, k], style, label=a.upper())
-            axes[k].set_ylabel(f"{label} error [m]")
-    axes[0].legend()
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle("Hover in the wind of eq. (50) (NED)")
-    save(fig, "wind.png")
-
-    # Figs. 24–29: altitude and yaw for the three yaw gain sets.
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
-    for col, a in enumerate(HEXA_ALLOCATORS):
-        for g in ("yaw-slow", "yaw-tuned", "yaw-detuned"):
-            r = results[g, a]
-            axes[0, col].plot(r.time, -r.position[:, 2], label=g)
-            axes[1, col].plot(r.time, np.degrees(r.attitude[:, 2]), label=g)
-        r = results["yaw-tuned", a]
-        axes[1, col].plot(r.time, np.degrees(r.attitude_ref[:, 2]), "k:", label="reference")
-        axes[0, col].set_title(a.upper())
-        axes[0, col].set_ylabel("altitude [m]")
-        axes[1, col].set_ylabel("yaw [deg]")
-        axes[1, col].set_xlabel("time [s]")
-    axes[1, 0].legend(fontsize=8)
-    save(fig, "yaw.png")
-
-    # Figs. 26–30: RMSE bars by yaw gains and by payload.
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for ax, group in zip(
-        axes,
-        (
-            ("yaw-slow", "yaw-tuned", "yaw-detuned"),
-            tuple(s for s in HEXA_SCENARIOS if s.startswith("payload")),
-        ),
-    ):
-        x = np.arange(len(group))
-        for k, a in enumerate(HEXA_ALLOCATORS):
-            ax.bar(
-                x + 0.4 * k,
-                [results[s, a].metrics["altitude_rmse"] for s in group],
-                0.4,
-                label=a.upper(),
-            )
-        ax.set_xticks(x + 0.2, group, fontsize=8)
-        ax.set_ylabel("altitude RMSE [m]")
-        ax.set_yscale("log")
-    axes[0].legend()
-    save(fig, "altitude_rmse.png")
-
-    # Figs. 32–33: motor failures.
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
-    for col, s in enumerate(("failure-1", "failure-1-4", "failure-1-3")):
-        for row, a in enumerate(HEXA_ALLOCATORS):
-            r = results[s, a]
-            err = r.position - r.position_ref
-            for k, label in enumerate(("N", "E", "D")):
-                axes[row, col].plot(r.time, err[:, k], label=label)
-            crashed = " (crash)" if r.metrics["crashed"] else ""
-            axes[row, col].set_title(f"{s}, {a.upper()}{crashed}", fontsize=9)
-            axes[row, col].set_ylim(-5, 5)
-    axes[0, 0].legend(fontsize=8)
-    axes[1, 0].set_ylabel("position error [m]")
-    save(fig, "failures.png")
-
-    # Motor speeds against their limits.
-    hexa = Hexacopter.ducard_hua_2023()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
-    for ax, a in zip(axes, HEXA_ALLOCATORS):
-        r = results["yaw-tuned", a]
-        ax.plot(r.time, r.rotor_speed, lw=0.8)
-        for lim in (hexa.omega_min, hexa.omega_max):
-            ax.axhline(lim, color="k", ls="--", lw=0.8)
-        ax.set_title(f"yaw-tuned, {a.upper()}: rotor speeds")
-        ax.set_xlabel("time [s]")
-    axes[0].set_ylabel("ω [rad/s]")
-    save(fig, "rotor_speeds.png")
-
-    # Tilt paper, Figs. 2–3.
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6.5))
-    for a in TILT_ALLOCATORS:
-        r = results["tilt-pose", a]
-        axes[0, 0].plot(r.time, r.position, label=[f"{a} {c}" for c in "xyz"])
-        axes[0, 1].plot(r.time, np.degrees(r.attitude))
-        cmd = r.rotor_speed
-        axes[1, 0].plot(r.time, cmd[:, 0], label=a)
-        if r.tilt is not None:
-            axes[1, 1].plot(r.time, np.degrees(r.tilt[:, 0]), label=a)
-    from alloc import TiltRotorVehicle
-
-    limits = TiltRotorVehicle.nery_bezerra_santos().rotors[0]
-    for lim in (limits.omega_min, limits.omega_max):
-        axes[1, 0].axhline(lim, color="k", ls="--", lw=0.8)
-    for lim in (-limits.tilt_max, limits.tilt_max):
-        axes[1, 1].axhline(np.degrees(lim), color="k", ls="--", lw=0.8)
-    axes[0, 0].set_ylabel("position [m]")
-    axes[0, 1].set_ylabel("roll, pitch, yaw [deg]")
-    axes[1, 0].set_ylabel("rotor 1 speed (state) [rad/s]")
-    axes[1, 1].set_ylabel("rotor 1 tilt (state) [deg]")
-    axes[1, 0].legend(fontsize=8)
-    for ax in axes[1]:
-        ax.set_xlabel("time [s]")
-    save(fig, "tilt_pose.png")
-
-    plot_hexagons(hexa, out / "hexagons.png")
-    names.append("hexagons.png")
-    return names
+    return list(drawn)
 
 
 def reproduce(out: str = "out", quick: bool = False) -> Path:
@@ -322,7 +227,7 @@ def reproduce(out: str = "out", quick: bool = False) -> Path:
         "",
         "## Claims",
         "",
-        claims(results),
+        claims({k: r.metrics for k, r in results.items()}),
         "",
         "## Metrics",
         "",
