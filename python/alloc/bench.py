@@ -374,6 +374,7 @@ def figure(results: dict[str, Any]) -> Any:
             label=text,
         )
     b.set_title("vectoring rotors, one command from Python", fontsize=10)
+    b.set_xticks(ns)
     b.set_xlabel("rotors n")
     b.set_ylabel("median time per command [µs]")
     ps.legend(b)

@@ -90,10 +90,9 @@ def yaw(results: Results) -> Any:
         for a in present:
             r = results[g, a]
             alt = np.abs(r.position[:, 2] - r.position_ref[:, 2]) * 1e3
-            axes[row, 0].semilogy(
-                r.time, np.maximum(alt, 1e-6), color=ps.colour(a), label=ps.label(a)
-            )
-            _crash(axes[row, 0], r, np.maximum(alt, 1e-6))
+            alt[alt == 0] = np.nan  # exactly on the reference: no point on a log axis
+            axes[row, 0].semilogy(r.time, alt, color=ps.colour(a), label=ps.label(a))
+            _crash(axes[row, 0], r, alt)
             deg = np.degrees(r.attitude[:, 2])
             axes[row, 1].plot(r.time, deg, color=ps.colour(a), label=ps.label(a))
             _crash(axes[row, 1], r, deg)
