@@ -49,9 +49,9 @@ def test_result_weights_belong_to_opposite_rotor_pairs(hexa):
         a, b, c = r.weights
         assert abs(a - b) > 1e-3 or abs(b - c) > 1e-3  # unequal weights: the pairing shows
 
-        def through(weights):
+        def through(weights, achieved=r.achieved):
             w = np.diag(weights)
-            return w @ a_mat.T @ np.linalg.solve(a_mat @ w @ a_mat.T, r.achieved)
+            return w @ a_mat.T @ np.linalg.solve(a_mat @ w @ a_mat.T, achieved)
 
         scale = np.abs(r.omega_sq).max()
         assert np.abs(through([a, b, c, a, b, c]) - r.omega_sq).max() < 1e-12 * scale

@@ -9,7 +9,8 @@ method works in.
 Errors are the mean over the samples of `|f_achieved − f| / |f|` and `|τ_achieved − τ| / |τ|`
 (the paper does not define its normalisation). Violations count speed and tilt bounds the
 raw commands broke before any clipping, summed over samples and rotors. Times are wall
-time per call from Python.
+time per call from Python (`*_time_s`), and the calling thread's CPU time per call
+(`*_cpu_s`), which other work on the machine does not inflate.
 """
 
 from __future__ import annotations
@@ -60,12 +61,13 @@ def _relative(err: np.ndarray, ref: np.ndarray) -> float:
 
 
 def evaluate(allocate: Callable[[np.ndarray], Any], wrenches: np.ndarray) -> dict[str, Any]:
-    times, achieved, violations = [], [], 0
+    times, cpu, achieved, violations = [], [], [], 0
     statuses: dict[str, int] = {}
     for u in wrenches:
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         r = allocate(u)
         times.append(time.perf_counter() - start)
+        cpu.append(time.thread_time() - start_cpu)
         achieved.append(r.achieved)
         violations += r.violations
         statuses[r.status] = statuses.get(r.status, 0) + 1
@@ -77,6 +79,8 @@ def evaluate(allocate: Callable[[np.ndarray], Any], wrenches: np.ndarray) -> dic
         "p99_time_s": float(np.percentile(times, 99)),
         "max_time_s": float(np.max(times)),
         "mean_time_s": float(np.mean(times)),
+        "mean_cpu_s": float(np.mean(cpu)),
+        "p99_cpu_s": float(np.percentile(cpu, 99)),
         "statuses": statuses,
     }
 
