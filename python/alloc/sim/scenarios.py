@@ -22,9 +22,9 @@ flying NaN.
 
 from __future__ import annotations
 
-import difflib
 import math
 import numbers
+from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NoReturn
@@ -32,24 +32,25 @@ from typing import Any, NoReturn
 import numpy as np
 
 import alloc
+from alloc.sim import overrides as ov
 from alloc.sim.hexacopter import (
+    GRAVITY,
     YAW_GAINS,
     CascadedController,
     Failure,
     Gains,
     HexacopterPlant,
-    finite_number,
 )
 from alloc.sim.rigid_body import ACT, QUAT, Vec3, quaternion_to_euler, rk4_step, wrap_angle
 from alloc.sim.tilt import TiltPlant, WrenchController
-from alloc.sim.wind import CALM, PAPER_WIND, Gust, Wind
+from alloc.sim.wind import CALM, Gust, Sinusoid, Wind
 
-#: WCA's yaw reserve: the paper reserves γ = 5 % "of the total thrust" for yaw; we read it
-#: as T_N = γ T_max, hence N_max = (κ/μ) γ T_max (0.0552 N·m on the Table 1 vehicle).
-YAW_RESERVE_FRACTION = 0.05
+#: WCA's yaw reserve: the paper reserves γ = 5 % "of the total thrust" for yaw; by default
+#: we read it as T_N = γ T_max, hence N_max = (κ/μ) γ T_max (0.0552 N·m on the Table 1
+#: vehicle); the overrides `yaw_reserve_reading` and `yaw_reserve_fraction` change that.
+YAW_RESERVE_FRACTION = ov.HEXA_DEFAULTS["yaw_reserve_fraction"]
 
 HOVER_ALTITUDE = 10.0
-GUST = Gust((5.0, 3.0, 0.0), 20.0, 23.0)
 
 
 @dataclass
@@ -74,6 +75,16 @@ def wca_yaw_reserve(hexa: alloc.Hexacopter, fraction: float = YAW_RESERVE_FRACTI
     return hexa.kappa / hexa.mu * fraction * hexa.thrust_max
 
 
+def yaw_reserve(hexa: alloc.Hexacopter, reading: str, fraction: float, mass: float) -> float:
+    """WCA's yaw reserve N_max (N·m) under one reading of the paper's γ (see
+    `overrides.YAW_RESERVE_READINGS`)."""
+    if reading == "max-thrust":
+        return wca_yaw_reserve(hexa, fraction)
+    if reading == "hover-thrust":
+        return hexa.kappa / hexa.mu * fraction * mass * GRAVITY
+    return fraction * hexa.yaw_torque_max
+
+
 def _allocator_object(obj: Any) -> tuple[str, Any]:
     if not callable(getattr(obj, "allocate", None)):
         raise alloc.InvalidParameterError(
@@ -82,11 +93,12 @@ def _allocator_object(obj: Any) -> tuple[str, Any]:
     return type(obj).__name__, obj
 
 
-def _hexa_allocator(name: Any, hexa: alloc.Hexacopter) -> tuple[str, Any]:
+def _hexa_allocator(name: Any, hexa: alloc.Hexacopter, o: dict[str, Any]) -> tuple[str, Any]:
     if not isinstance(name, str):
         return _allocator_object(name)
     if name == "wca":
-        return name, alloc.WCA(hexa, yaw_reserve=wca_yaw_reserve(hexa))
+        reserve = yaw_reserve(hexa, o["yaw_reserve_reading"], o["yaw_reserve_fraction"], o["mass"])
+        return name, alloc.WCA(hexa, yaw_reserve=reserve)
     if name == "cca":
         return name, alloc.CCA(hexa)
     raise alloc.InvalidParameterError(
@@ -226,8 +238,18 @@ def _run(
     record_every: int,
     upward_z: bool,
     tilt: bool,
+    sensor_steps: int = 0,
+    actuator_steps: int = 0,
 ) -> SimResult:
     steps = round(duration / dt)
+    # What the controller sees and what the motors are told lag by whole steps; before the
+    # first arrives, the initial state and the initial rotor speeds (and tilts).
+    seen = deque([state] * sensor_steps)
+    pending: deque[tuple[list[float], list[float]]] = deque(
+        [(state[ACT : ACT + plant.n], state[ACT + plant.n : ACT + 2 * plant.n])] * actuator_steps
+        if tilt
+        else [(state[ACT : ACT + 6], [])] * actuator_steps
+    )
     rows: dict[str, list[Any]] = {k: [] for k in ("t", "p", "pr", "e", "er", "w", "u", "a", "tilt")}
     crashed, crash_time, violations, saturated = None, None, 0, 0
     n = plant.n if tilt else 6
@@ -236,7 +258,8 @@ def _run(
         calls += 1
         t = k * dt
         p_ref, att_ref = position_ref(t), attitude_ref(t)
-        u = controller(state, p_ref, att_ref if tilt else att_ref[2], dt)
+        seen.append(state)
+        u = controller(seen.popleft(), p_ref, att_ref if tilt else att_ref[2], dt)
         r = allocator.allocate(u)
         if k == 0:
             _check_first_result(r, allocator_name, plant, tilt)
@@ -250,13 +273,13 @@ def _run(
             _refuse_result(
                 allocator_name, tilt, f"NaN or infinities at step {k} (t = {t:g} s): {what}"
             )
+        pending.append((omega, angles))
         if tilt:
-            plant.omega_command = omega
-            plant.tilt_command = angles
+            plant.omega_command, plant.tilt_command = pending.popleft()
             violations += r.violations
             saturated += r.status != "solved"
         else:
-            plant.command = omega
+            plant.command = pending.popleft()[0]
             saturated += bool(r.saturated)
         if k % record_every == 0:
             euler = quaternion_to_euler(state[QUAT : QUAT + 4])
@@ -300,9 +323,17 @@ def _run(
     return res
 
 
-#: Per-scenario settings of the planar hexacopter: duration, mass, yaw gains, wind, failures.
+#: The gust of the failure scenarios (our choice: the paper names a gust, not its size).
+GUST = {"gust_velocity": (5.0, 3.0, 0.0), "gust_start": 20.0, "gust_duration": 3.0}
+#: Per-scenario settings of the planar hexacopter (the rest are `overrides.HEXA_DEFAULTS`).
 HEXA_SCENARIOS: dict[str, dict[str, Any]] = {
-    "wind": {"duration": 40.0, "wind": PAPER_WIND},
+    # Eq. (50): 7 m/s at 0.5 Hz, then 7.5 m/s at 0.4 Hz from 20 s.
+    "wind": {
+        "duration": 40.0,
+        "wind_amplitude": (7.0, 7.5),
+        "wind_frequency": (0.5, 0.4),
+        "wind_start": (0.0, 20.0),
+    },
     "yaw-slow": {"duration": 30.0, "yaw_gains": "slow", "yaw_steps": True},
     "yaw-tuned": {"duration": 30.0, "yaw_gains": "tuned", "yaw_steps": True},
     "yaw-detuned": {"duration": 30.0, "yaw_gains": "detuned", "yaw_steps": True},
@@ -315,18 +346,15 @@ HEXA_SCENARIOS: dict[str, dict[str, Any]] = {
         }
         for m in ("2.8", "3.2", "3.4", "3.6")
     },
-    "failure-1": {"duration": 30.0, "failures": (1,), "wind": Wind(gusts=(GUST,))},
-    "failure-1-4": {"duration": 30.0, "failures": (1, 4), "wind": Wind(gusts=(GUST,))},
-    "failure-1-3": {"duration": 30.0, "failures": (1, 3), "wind": Wind(gusts=(GUST,))},
+    "failure-1": {"duration": 30.0, "failures": (1,), **GUST},
+    "failure-1-4": {"duration": 30.0, "failures": (1, 4), **GUST},
+    "failure-1-3": {"duration": 30.0, "failures": (1, 3), **GUST},
 }
 TILT_SCENARIOS: dict[str, dict[str, Any]] = {"tilt-pose": {"duration": 10.0}}
 SCENARIOS = (*HEXA_SCENARIOS, *TILT_SCENARIOS)
-FAILURE_TIME = 5.0
-DT = 1e-3
-RECORD_EVERY = 10
-#: The overrides every scenario reads, then those only the hexacopter's read.
-OVERRIDES = ("duration", "dt", "record_every", "vehicle")
-HEXA_OVERRIDES = (*OVERRIDES, "mass", "yaw_gains", "wind", "failures", "yaw_steps")
+FAILURE_TIME = ov.HEXA_DEFAULTS["failure_time"]
+DT = ov.COMMON_DEFAULTS["dt"]
+RECORD_EVERY = ov.COMMON_DEFAULTS["record_every"]
 
 
 def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResult:
@@ -339,102 +367,99 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
     speed limits) and `achieved`, then `saturated` on the hexacopter, or `tilt`, `status`
     and `violations` on the vectoring-rotor vehicle.
 
-    Overrides: `duration` (s), `dt` (s, default 1 ms), `record_every` (default 10 steps),
-    `vehicle`, and for the hexacopter `mass` (kg), `yaw_gains` (name or `(yaw, yaw_rate)`),
-    `wind`, `failures` (rotor numbers 1–6, failing at 5 s, or `Failure` objects),
-    `yaw_steps` (bool).
+    Overrides (every setting the papers leave unstated; defaults in
+    `alloc.sim.overrides.HEXA_DEFAULTS` and `TILT_DEFAULTS`, then the scenario's own):
+    `duration` (s), `dt` (s, 1 ms), `record_every` (10 steps), `vehicle`, `sensor_delay`
+    and `actuator_delay` (s, whole steps, 0), `rotor_time_constant` (s); for the
+    hexacopter `mass` (kg), `yaw_gains` (name or `(yaw, yaw_rate)`), `position_gain`,
+    `velocity_gain`, `velocity_integral_gain`, `attitude_gain`, `rate_gain`, `max_speed`
+    (m/s), `max_tilt` (rad), `drag_linear` (N·s/m), `drag_quadratic` (N·s²/m²),
+    `failures` (rotor numbers 1–6, failing at `failure_time` s, or `Failure` objects),
+    `yaw_steps` (bool), `yaw_reserve_reading` and `yaw_reserve_fraction` (allocator
+    `"wca"` only), the wind as `wind_amplitude` (m/s), `wind_frequency` (Hz) and
+    `wind_start` (s) (a number or one value per phase, eq. 50), `gust_velocity` (m/s,
+    NED), `gust_start`, `gust_duration` (s) and `gust_shape` (`"step"`, `"1-cosine"`), or
+    all of it as one `wind` object; for `tilt-pose` `position_gain`, `velocity_gain`,
+    `attitude_gain`, `rate_gain`, `servo_frequency` (rad/s), `servo_damping`.
 
     Raises `alloc.InvalidParameterError` before the run for an unknown scenario, an unknown
     override name, an override value out of its domain or a first allocation breaking that
     contract, and during the run for an allocation holding NaN or infinities.
     """
+    allocator, o = prepare(name, allocator, overrides)
+    return (_hexa if name in HEXA_SCENARIOS else _tilt)(name, allocator, o)
+
+
+def prepare(name: str, allocator: Any, overrides: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    """The allocator (its default filled in) and the checked settings of one run."""
     if name in HEXA_SCENARIOS:
         settings, default = HEXA_SCENARIOS[name], "wca"
     elif name in TILT_SCENARIOS:
         settings, default = TILT_SCENARIOS[name], "proposed"
     else:
         raise alloc.InvalidParameterError(
-            f"unknown scenario {name!r}{_did_you_mean(name, SCENARIOS)}; known: "
+            f"unknown scenario {name!r}{ov.did_you_mean(name, SCENARIOS)}; known: "
             + ", ".join(SCENARIOS)
         )
-    o = {**settings, **overrides}
-    _check_overrides(name, o, overrides)
-    run = _hexa if name in HEXA_SCENARIOS else _tilt
-    return run(name, default if allocator is None else allocator, o)
-
-
-def _did_you_mean(word: str, known: Sequence[str]) -> str:
-    close = difflib.get_close_matches(word, known, n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def _check_overrides(name: str, o: dict[str, Any], overrides: dict[str, Any]) -> None:
-    """Rejects, naming it and its value, an override `run_scenario` does not read or one
-    out of its domain: the one place the settings `o` of a run are checked."""
-    accepted = HEXA_OVERRIDES if name in HEXA_SCENARIOS else OVERRIDES
-    for key in overrides:
-        if key not in accepted:
-            raise alloc.InvalidParameterError(
-                f"unknown override {key!r} for scenario {name!r}{_did_you_mean(key, accepted)};"
-                f" accepted: {', '.join(accepted)}"
-            )
-
-    def bad(key: str, domain: str) -> alloc.InvalidParameterError:
-        return alloc.InvalidParameterError(f"{key} must be {domain}, got {o[key]!r}")
-
-    dt, duration = o.get("dt", DT), o["duration"]
-    if not (finite_number(dt) and finite_number(duration) and 0 < dt <= duration):
+    o = ov.resolve(name, name in HEXA_SCENARIOS, settings, overrides)
+    allocator = default if allocator is None else allocator
+    given = [k for k in ov.YAW_RESERVE if k in overrides]
+    if given and not (isinstance(allocator, str) and allocator == "wca"):
         raise alloc.InvalidParameterError(
-            f"need 0 < dt <= duration, both finite (s), got dt={dt!r}, duration={duration!r}"
+            f'{", ".join(given)} shape the allocator built by name "wca", not {allocator!r}'
         )
-    every = o.get("record_every", RECORD_EVERY)
-    if isinstance(every, bool) or not isinstance(every, numbers.Integral) or every < 1:
-        raise bad("record_every", "an integer >= 1 (steps between recorded rows)")
-    vehicle_type = alloc.Hexacopter if name in HEXA_SCENARIOS else alloc.TiltRotorVehicle
-    if o.get("vehicle") is not None and not isinstance(o["vehicle"], vehicle_type):
-        raise bad("vehicle", f"an alloc.{vehicle_type.__name__} or None")
-    if name not in HEXA_SCENARIOS:
-        return
-    if "mass" in o and not (finite_number(o["mass"]) and o["mass"] > 0):
-        raise bad("mass", "a finite number > 0 (kg)")
-    gains = o.get("yaw_gains")
-    if isinstance(gains, str):
-        if gains not in YAW_GAINS:
-            raise bad(
-                "yaw_gains",
-                f"one of {', '.join(map(repr, YAW_GAINS))}{_did_you_mean(gains, list(YAW_GAINS))}"
-                " or a pair (yaw, yaw_rate)",
+    return allocator, o
+
+
+def hexacopter_wind(o: dict[str, Any]) -> Any:
+    """The wind of settings `o`: the `wind` object, or the sinusoid phases and the gust."""
+    if o["wind"] is not None:
+        return o["wind"]
+    amplitude, frequency, start = (
+        ov.phases_of(o[k]) for k in ("wind_amplitude", "wind_frequency", "wind_start")
+    )
+    n = max(len(amplitude), len(frequency), len(start))
+    sinusoids: tuple[Sinusoid, ...] = ()
+    if any(amplitude):
+        sinusoids = tuple(
+            Sinusoid(
+                amplitude[i % len(amplitude)], frequency[i % len(frequency)], start[i % len(start)]
             )
-    elif gains is not None and not (
-        isinstance(gains, (Sequence, np.ndarray))
-        and len(gains) == 2
-        and all(finite_number(g) and g >= 0 for g in gains)
-    ):
-        raise bad("yaw_gains", "a name or a pair (yaw, yaw_rate) of finite gains >= 0")
-    if "wind" in o and not callable(getattr(o["wind"], "at", None)):
-        raise bad("wind", "a Wind (anything whose .at(t) is the air velocity, m/s)")
-    # Each rotor number and Failure is checked by Failure itself.
-    if not isinstance(o.get("failures", ()), (Sequence, np.ndarray)):
-        raise bad("failures", "a tuple of rotor numbers (1 to 6) or Failure objects")
-    if "yaw_steps" in o and not isinstance(o["yaw_steps"], bool):
-        raise bad("yaw_steps", "True or False")
+            for i in range(n)
+        )
+    gusts: tuple[Gust, ...] = ()
+    velocity = tuple(float(v) for v in o["gust_velocity"])
+    if any(velocity):
+        start_time = float(o["gust_start"])
+        end = start_time + float(o["gust_duration"])
+        gusts = (Gust((velocity[0], velocity[1], velocity[2]), start_time, end, o["gust_shape"]),)
+    return Wind(sinusoids, gusts) if sinusoids or gusts else CALM
 
 
 def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
-    hexa = o.get("vehicle") or alloc.Hexacopter.ducard_hua_2023()
-    label, allocator = _hexa_allocator(allocator, hexa)
-    yaw_gains = o.get("yaw_gains", "tuned")
+    hexa = o["vehicle"] or alloc.Hexacopter.ducard_hua_2023()
+    label, allocator = _hexa_allocator(allocator, hexa, o)
+    yaw_gains = o["yaw_gains"]
     yaw, yaw_rate = YAW_GAINS[yaw_gains] if isinstance(yaw_gains, str) else yaw_gains
     failures = tuple(
-        f if isinstance(f, Failure) else Failure(f, FAILURE_TIME) for f in o.get("failures", ())
+        f if isinstance(f, Failure) else Failure(f, o["failure_time"]) for f in o["failures"]
     )
-    mass = o.get("mass", 2.8)
-    plant = HexacopterPlant(hexa, mass=mass, wind=o.get("wind", CALM), failures=failures)
+    mass = o["mass"]
+    plant = HexacopterPlant(
+        hexa,
+        mass=mass,
+        rotor_time_constant=o["rotor_time_constant"],
+        drag_linear=o["drag_linear"],
+        drag_quadratic=o["drag_quadratic"],
+        wind=hexacopter_wind(o),
+        failures=failures,
+    )
+    gains = Gains(yaw=yaw, yaw_rate=yaw_rate, **{f: o[k] for k, f in ov.HEXA_GAINS.items()})
     # The vehicle is trimmed for its total mass, so a payload changes only what the motors
     # must deliver (Section VII-A3), not the controller's model.
-    controller = CascadedController(Gains(yaw=yaw, yaw_rate=yaw_rate), mass=mass)
+    controller = CascadedController(gains, mass=mass)
     start = (0.0, 0.0, -HOVER_ALTITUDE)
-    steps = o.get("yaw_steps", False)
+    steps = o["yaw_steps"]
     return _run(
         name,
         label,
@@ -445,17 +470,25 @@ def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
         lambda t: start,
         lambda t: (0.0, 0.0, yaw_steps(t) if steps else 0.0),
         o["duration"],
-        o.get("dt", DT),
-        o.get("record_every", RECORD_EVERY),
+        o["dt"],
+        o["record_every"],
         upward_z=False,
         tilt=False,
+        sensor_steps=ov.delay_steps(o, "sensor_delay"),
+        actuator_steps=ov.delay_steps(o, "actuator_delay"),
     )
 
 
 def _tilt(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
-    vehicle = o.get("vehicle") or alloc.TiltRotorVehicle.nery_bezerra_santos()
+    vehicle = o["vehicle"] or alloc.TiltRotorVehicle.nery_bezerra_santos()
     label, allocator = _tilt_allocator(allocator, vehicle)
-    plant = TiltPlant(vehicle)
+    plant = TiltPlant(
+        vehicle,
+        rotor_time_constant=o["rotor_time_constant"],
+        servo_frequency=o["servo_frequency"],
+        servo_damping=o["servo_damping"],
+    )
+    controller = WrenchController(**{k: o[k] for k in ov.TILT_GAINS})
     target = (10.0, 10.0, HOVER_ALTITUDE + 10.0)
     attitude = (math.radians(-30.0), math.radians(30.0), math.radians(30.0))
     start = (0.0, 0.0, HOVER_ALTITUDE)
@@ -464,13 +497,15 @@ def _tilt(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
         label,
         allocator,
         plant,
-        WrenchController(),
+        controller,
         plant.initial_state(start),
         lambda t: target,
         lambda t: attitude,
         o["duration"],
-        o.get("dt", DT),
-        o.get("record_every", RECORD_EVERY),
+        o["dt"],
+        o["record_every"],
         upward_z=True,
         tilt=True,
+        sensor_steps=ov.delay_steps(o, "sensor_delay"),
+        actuator_steps=ov.delay_steps(o, "actuator_delay"),
     )

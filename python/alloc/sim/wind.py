@@ -1,4 +1,5 @@
-"""Wind: the sinusoid of eq. (50) of the WCA paper, plus constant gusts."""
+"""Wind: the sinusoid of eq. (50) of the WCA paper, plus gusts (constant, or the
+"1-cosine" discrete gust of MIL-F-8785C §3.7.3)."""
 
 from __future__ import annotations
 
@@ -17,13 +18,26 @@ class Sinusoid:
     start: float = 0.0
 
 
+#: `step`: the full velocity from start to end; `1-cosine`: `V (1 − cos(2π τ/d))/2`,
+#: `τ = t − start`, `d = end − start` (MIL-F-8785C §3.7.3, over the whole gust).
+GUST_SHAPES = ("step", "1-cosine")
+
+
 @dataclass(frozen=True)
 class Gust:
-    """A constant wind `velocity` (world axes) between `start` and `end`."""
+    """A wind `velocity` (world axes) between `start` and `end`, of shape `shape`."""
 
     velocity: Vec3
     start: float
     end: float
+    shape: str = "step"
+
+    def factor(self, t: float) -> float:
+        if not self.start <= t < self.end:
+            return 0.0
+        if self.shape == "step":
+            return 1.0
+        return 0.5 * (1.0 - math.cos(2 * math.pi * (t - self.start) / (self.end - self.start)))
 
 
 @dataclass(frozen=True)
@@ -42,7 +56,8 @@ class Wind:
             x, y = s.amplitude * math.sin(phase), s.amplitude * math.cos(phase)
         for g in self.gusts:
             if g.start <= t < g.end:
-                x, y, z = x + g.velocity[0], y + g.velocity[1], z + g.velocity[2]
+                c = g.factor(t)
+                x, y, z = x + c * g.velocity[0], y + c * g.velocity[1], z + c * g.velocity[2]
         return x, y, z
 
 
