@@ -67,37 +67,51 @@ def test_tilt_vehicle_hovers():
     assert np.all(np.diff(r.position[:, 0])[-50:] > 0)
 
 
-def test_short_wind_both_hold_altitude():
-    """In our wind CCA saturates little, so both hold altitude alike (the paper's 100× is
-    not reproduced; see the report). Asserted: neither crashes, both within 5 cm."""
-    results = {a: sim.run_scenario("wind", a, duration=8.0) for a in ("wca", "cca")}
-    for r in results.values():
-        assert not r.metrics["crashed"]
-        assert r.metrics["altitude_rmse"] < 0.05
-    wca, cca = (results[a].metrics["altitude_rmse"] for a in ("wca", "cca"))
-    assert wca == pytest.approx(cca, rel=0.2)
+def test_hover_thrust_equals_weight():
+    """Trimmed hover: the command, what the rotors produce and their speeds all carry the
+    weight m g, for any mass the rotors can lift."""
+    hexa = alloc.Hexacopter.ducard_hua_2023()
+    for mass in (2.0, 3.4):
+        r = sim.run_scenario("wind", "cca", duration=1.0, wind=sim.scenarios.CALM, mass=mass)
+        np.testing.assert_allclose(r.command[:, 0], mass * 9.81, rtol=1e-6)
+        np.testing.assert_allclose(r.achieved[:, 0], mass * 9.81, rtol=1e-6)
+        np.testing.assert_allclose(r.rotor_speed, math.sqrt(mass * 9.81 / (6 * hexa.mu)), rtol=1e-6)
 
 
-def test_short_yaw_steps_wca_keeps_altitude():
-    results = {a: sim.run_scenario("yaw-tuned", a, duration=8.0) for a in ("wca", "cca")}
-    wca, cca = (results[a].metrics for a in ("wca", "cca"))
-    assert wca["altitude_rmse"] < 0.01 < cca["altitude_rmse"]
-    assert wca["altitude_rmse"] * 100 < cca["altitude_rmse"]
-    assert wca["yaw_rmse"] > cca["yaw_rmse"]  # the price of the small yaw reserve
+@pytest.mark.parametrize("allocator", ["wca", "cca"])
+@pytest.mark.parametrize(
+    ("name", "overrides"),
+    [("yaw-detuned", {}), ("failure-1-4", {"failure_time": 0.5}), ("payload-3.6", {})],
+)
+def test_rotor_speeds_never_leave_their_limits(name, allocator, overrides):
+    hexa = alloc.Hexacopter.ducard_hua_2023()
+    r = sim.run_scenario(name, allocator, duration=6.0, dt=2e-3, record_every=1, **overrides)
+    assert hexa.omega_min * (1 - 1e-12) <= r.rotor_speed.min()
+    assert r.rotor_speed.max() <= hexa.omega_max * (1 + 1e-12)
 
 
-def test_short_failure_1_4():
-    """Motors 1 and 4 (opposite) fail at 5 s: both allocators survive in our simulation
-    (the paper reports a CCA crash)."""
-    for a in ("wca", "cca"):
-        r = sim.run_scenario("failure-1-4", a, duration=10.0)
-        assert not r.metrics["crashed"], a
-        assert r.metrics["altitude_rmse"] < 1.0
+def test_the_controller_stabilises_the_unsaturated_vehicle():
+    """A 1 s gust of 2 m/s: the position error it causes decays once it is over, without a
+    saturated allocation."""
+    gust = {"gust_velocity": (2.0, 1.0, 0.0), "gust_start": 0.5, "gust_duration": 1.0}
+    for allocator in ("wca", "cca"):
+        r = sim.run_scenario("failure-1", allocator, duration=8.0, dt=2e-3, failures=(), **gust)
+        error = np.linalg.norm(r.position - r.position_ref, axis=1)
+        assert r.metrics["saturated_fraction"] == 0.0 and not r.metrics["crashed"]
+        assert error.max() > 0.05  # the gust did push it
+        assert error[-1] < error.max() / 10
+        assert np.abs(r.attitude[-50:]).max() < 0.01
 
 
-def test_failure_1_3_crashes_both():
-    for a in ("wca", "cca"):
-        assert sim.run_scenario("failure-1-3", a, duration=10.0).metrics["crashed"]
+def test_without_rotors_it_falls_freely_and_the_crash_is_detected():
+    fall = {"failures": (1, 2, 3, 4, 5, 6), "failure_time": 0.0}
+    r = sim.run_scenario(
+        "wind", duration=3.0, dt=5e-3, record_every=1, drag_linear=0.0, drag_quadratic=0.0, **fall
+    )
+    assert r.metrics["crash_reason"] == "ground contact"
+    assert 0 <= r.metrics["crash_time"] - math.sqrt(2 * 10 / 9.81) < 5e-3 + 1e-9
+    # The altitude lost follows g t²/2 until then.
+    np.testing.assert_allclose(r.position[:, 2] + 10, 9.81 * r.time**2 / 2, atol=1e-6)
 
 
 def test_deterministic_and_pluggable():

@@ -6,6 +6,7 @@
 ['altitude_rmse', 'position_rmse', 'yaw_rmse']
 """
 
+from alloc.sim.lockstep import sweep
 from alloc.sim.scenarios import SCENARIOS, SimResult, run_scenario, wca_yaw_reserve
 
-__all__ = ["SCENARIOS", "SimResult", "run_scenario", "wca_yaw_reserve"]
+__all__ = ["SCENARIOS", "SimResult", "run_scenario", "sweep", "wca_yaw_reserve"]

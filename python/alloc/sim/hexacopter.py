@@ -5,6 +5,9 @@ Frames are the WCA paper's: world NED, body FRD (the frame in which the conventi
 allocation matrix is written: rotor 1 on the nose, thrust along −z_b). The plant computes
 its wrench as `A diag(η) ω²` from the actual rotor speeds and effectiveness `η`, so the
 allocator and the vehicle agree exactly unless a motor fails.
+
+The laws are written component by component against `ops` (`numeric.SCALAR` for one run,
+`numeric.ARRAY` for variants in lockstep, every parameter then a float or an array (k,)).
 """
 
 from __future__ import annotations
@@ -12,10 +15,10 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import Any
 
 import alloc
+from alloc.sim.numeric import SCALAR
 from alloc.sim.rigid_body import (
     ACT,
     QUAT,
@@ -25,8 +28,8 @@ from alloc.sim.rigid_body import (
     attitude_error,
     euler_to_quaternion,
     rigid_body_derivative,
-    rotate,
     rotate_inverse,
+    rotate_z,
 )
 from alloc.sim.wind import Wind
 
@@ -87,56 +90,64 @@ def finite_number(x: object) -> bool:
     return isinstance(x, numbers.Real) and not isinstance(x, bool) and math.isfinite(x)
 
 
+#: A float, or in lockstep an array (k,) of one value per variant.
+Real = Any
+
+
 @dataclass
 class HexacopterPlant:
     """Rigid body, first-order rotors `ω̇ = (ω_cmd − ω)/T_r` within their limits, drag
     `−c₁ v_rel − c₂ |v_rel| v_rel` against the air."""
 
     hexa: alloc.Hexacopter
-    mass: float = 2.8
+    mass: Real = 2.8
     inertia: Vec3 = (0.084673, 0.090899, 0.130068)
-    rotor_time_constant: float = 0.02
-    drag_linear: float = 0.3
-    drag_quadratic: float = 0.1
-    wind: Wind = field(default_factory=Wind)
+    rotor_time_constant: Real = 0.02
+    drag_linear: Real = 0.3
+    drag_quadratic: Real = 0.1
+    wind: Any = field(default_factory=Wind)
     failures: tuple[Failure, ...] = ()
+    ops: Any = SCALAR
 
     def __post_init__(self) -> None:
-        self.matrix = self.hexa.allocation_matrix.tolist()
-        self.command = [0.0] * 6
+        self.matrix = self.ops.matrix(self.hexa.allocation_matrix)
+        self.omega_min, self.omega_max = self.hexa.omega_min, self.hexa.omega_max
+        self.command: Any = [0.0] * 6
+        # (rotor index, time, effectiveness), applied in order: the last started holds.
+        self.layers: list[tuple[int, Real, Real]] = [
+            (f.rotor - 1, f.time, f.effectiveness) for f in self.failures
+        ]
 
-    def effectiveness(self, t: float) -> list[float]:
-        eta = [1.0] * 6
-        for f in self.failures:
-            if t >= f.time:
-                eta[f.rotor - 1] = f.effectiveness
+    def effectiveness(self, t: float) -> list[Real]:
+        eta = self.ops.ones(6)
+        for rotor, time, effectiveness in self.layers:
+            eta[rotor] = self.ops.where(t >= time, effectiveness, eta[rotor])
         return eta
 
-    def wrench(self, t: float, omega: list[float]) -> list[float]:
+    def wrench(self, t: float, omega: Any) -> list[Real]:
         eta = self.effectiveness(t)
-        sq = [e * w * w for e, w in zip(eta, omega)]
-        return [sum(a * x for a, x in zip(row, sq)) for row in self.matrix]
+        sq = [e * w * w for e, w in zip(self.ops.lanes(eta), self.ops.lanes(omega))]
+        return list(self.ops.matvec(self.matrix, sq))
 
-    def derivative(self, t: float, s: list[float]) -> list[float]:
+    def derivative(self, t: float, s: Any) -> list[Real]:
+        ops = self.ops
         omega = s[ACT : ACT + 6]
         thrust, roll, pitch, yaw = self.wrench(t, omega)
         q = s[QUAT : QUAT + 4]
-        fx, fy, fz = rotate(q, (0.0, 0.0, -thrust))
+        fx, fy, fz = rotate_z(q, -thrust)
         wx, wy, wz = self.wind.at(t)
         rx, ry, rz = s[VEL] - wx, s[VEL + 1] - wy, s[VEL + 2] - wz
-        speed = math.sqrt(rx * rx + ry * ry + rz * rz)
+        speed = ops.sqrt(rx * rx + ry * ry + rz * rz)
         c = self.drag_linear + self.drag_quadratic * speed
         force = (fx - c * rx, fy - c * ry, fz - c * rz)
         d = rigid_body_derivative(
             s, self.mass, self.inertia, (0.0, 0.0, GRAVITY), force, (roll, pitch, yaw)
         )
-        lo, hi = self.hexa.omega_min, self.hexa.omega_max
-        for w, cmd in zip(omega, self.command):
+        lo, hi = self.omega_min, self.omega_max
+        for w, cmd in zip(ops.lanes(omega), ops.lanes(self.command)):
             rate = (cmd - w) / self.rotor_time_constant
             # The speed limits hold for the motor itself, whatever it is told.
-            if (w >= hi and rate > 0) or (w <= lo and rate < 0):
-                rate = 0.0
-            d.append(rate)
+            d.append(ops.where(((w >= hi) & (rate > 0)) | ((w <= lo) & (rate < 0)), 0.0, rate))
         return d
 
     def initial_state(self, position: Vec3, yaw: float = 0.0) -> list[float]:
@@ -163,34 +174,34 @@ class CascadedController:
     """
 
     gains: Gains = field(default_factory=Gains)
-    mass: float = 2.8
+    mass: Real = 2.8
     inertia: Vec3 = (0.084673, 0.090899, 0.130068)
+    ops: Any = SCALAR
 
     def __post_init__(self) -> None:
-        self.integral = [0.0, 0.0, 0.0]
+        self.integral: list[Real] = [0.0, 0.0, 0.0]
 
-    def __call__(
-        self, s: list[float], position_ref: Vec3, yaw_ref: float, dt: float
-    ) -> list[float]:
-        g = self.gains
+    def __call__(self, s: Any, position_ref: Vec3, yaw_ref: Real, dt: float) -> list[Real]:
+        g, ops = self.gains, self.ops
         p, v, q, w = s[0:3], s[VEL : VEL + 3], s[QUAT : QUAT + 4], s[RATE : RATE + 3]
         v_ref = [g.position * (r - x) for r, x in zip(position_ref, p)]
-        norm = math.sqrt(sum(x * x for x in v_ref))
-        if norm > g.max_speed:
-            v_ref = [x * g.max_speed / norm for x in v_ref]
+        norm = ops.sqrt(v_ref[0] * v_ref[0] + v_ref[1] * v_ref[1] + v_ref[2] * v_ref[2])
+        fast = norm > g.max_speed
+        v_ref = [ops.where(fast, x * g.max_speed / ops.nonzero(norm), x) for x in v_ref]
         err = [r - x for r, x in zip(v_ref, v)]
         self.integral = [i + e * dt for i, e in zip(self.integral, err)]
         acc = [g.velocity * e + g.velocity_integral * i for e, i in zip(err, self.integral)]
         # Thrust vector in NED: m (a_ref − g); its opposite is the desired body z axis.
         f = [self.mass * acc[0], self.mass * acc[1], self.mass * (acc[2] - GRAVITY)]
-        horizontal = math.hypot(f[0], f[1])
-        limit = -f[2] * math.tan(g.max_tilt)
-        if f[2] < 0 and horizontal > limit:
-            f[0], f[1] = f[0] * limit / horizontal, f[1] * limit / horizontal
-        body_z = rotate(q, (0.0, 0.0, 1.0))
-        thrust = max(0.0, -sum(a * b for a, b in zip(f, body_z)))
-        q_ref = _attitude_from_thrust(f, yaw_ref)
-        ex, ey, ez = attitude_error(q, q_ref)
+        horizontal = ops.hypot(f[0], f[1])
+        limit = -f[2] * ops.tan(g.max_tilt)
+        tilted = (f[2] < 0) & (horizontal > limit)
+        scale = limit / ops.nonzero(horizontal)
+        f[0], f[1] = ops.where(tilted, f[0] * scale, f[0]), ops.where(tilted, f[1] * scale, f[1])
+        body_z = rotate_z(q, 1.0)
+        thrust = ops.positive_part(-(f[0] * body_z[0] + f[1] * body_z[1] + f[2] * body_z[2]))
+        q_ref = _attitude_from_thrust(f, yaw_ref, ops)
+        ex, ey, ez = attitude_error(q, q_ref, ops)
         w_ref = (g.attitude * ex, g.attitude * ey, g.yaw * ez)
         jx, jy, jz = self.inertia
         torque = [
@@ -201,32 +212,57 @@ class CascadedController:
         return [thrust, *torque]
 
 
-def _attitude_from_thrust(f: list[float], yaw: float) -> tuple[float, float, float, float]:
+def _attitude_from_thrust(f: list[Real], yaw: Real, ops: Any) -> tuple[Real, Real, Real, Real]:
     """The attitude whose −z_b points along `f` with heading `yaw`, as a quaternion."""
-    n = math.sqrt(sum(x * x for x in f)) or 1.0
-    b3 = np.array([-x / n for x in f])
-    heading = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-    b2 = np.cross(b3, heading)
-    b2 /= np.linalg.norm(b2) or 1.0
-    b1 = np.cross(b2, b3)
-    r = np.column_stack([b1, b2, b3])
-    return _quaternion_from_matrix(r)
+    n = ops.nonzero(ops.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]))
+    b3 = (-f[0] / n, -f[1] / n, -f[2] / n)
+    hx, hy = ops.cos(yaw), ops.sin(yaw)
+    # b2 = b3 × heading (heading horizontal), normalised; b1 = b2 × b3.
+    b2 = (-(b3[2] * hy), b3[2] * hx, b3[0] * hy - b3[1] * hx)
+    m = ops.nonzero(ops.sqrt(b2[0] * b2[0] + b2[1] * b2[1] + b2[2] * b2[2]))
+    b2 = (b2[0] / m, b2[1] / m, b2[2] / m)
+    b1 = (
+        b2[1] * b3[2] - b2[2] * b3[1],
+        b2[2] * b3[0] - b2[0] * b3[2],
+        b2[0] * b3[1] - b2[1] * b3[0],
+    )
+    return quaternion_from_columns(b1, b2, b3, ops)
 
 
-def _quaternion_from_matrix(r: np.ndarray) -> tuple[float, float, float, float]:
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
-    if trace > 0:
-        k = 0.5 / math.sqrt(trace + 1.0)
-        return 0.25 / k, (r[2, 1] - r[1, 2]) * k, (r[0, 2] - r[2, 0]) * k, (r[1, 0] - r[0, 1]) * k
-    i = int(np.argmax([r[0, 0], r[1, 1], r[2, 2]]))
-    j, k_ = (i + 1) % 3, (i + 2) % 3
-    s = 2.0 * math.sqrt(1.0 + r[i, i] - r[j, j] - r[k_, k_])
-    q = [0.0, 0.0, 0.0, 0.0]
-    q[0] = (r[k_, j] - r[j, k_]) / s
-    q[1 + i] = 0.25 * s
-    q[1 + j] = (r[j, i] + r[i, j]) / s
-    q[1 + k_] = (r[k_, i] + r[i, k_]) / s
-    return q[0], q[1], q[2], q[3]
+def quaternion_from_columns(c0: Any, c1: Any, c2: Any, ops: Any) -> tuple[Real, Real, Real, Real]:
+    """The unit quaternion of the rotation matrix with columns `c0, c1, c2`, by the largest
+    of its trace and diagonal (Shepperd, J. Guid. Control 1978)."""
+    r00, r10, r20 = c0
+    r01, r11, r21 = c1
+    r02, r12, r22 = c2
+    trace = r00 + r11 + r22
+    positive = trace > 0
+    k = 0.5 / ops.sqrt(ops.where(positive, trace + 1.0, 1.0))
+    q = (0.25 / k, (r21 - r12) * k, (r02 - r20) * k, (r10 - r01) * k)
+    if ops.all(positive):
+        return q
+    largest = ops.where(r00 >= r11, ops.where(r00 >= r22, 0, 2), ops.where(r11 >= r22, 1, 2))
+    candidates = []
+    for i, diagonal in enumerate((r00 - r11 - r22, r11 - r22 - r00, r22 - r00 - r11)):
+        s = 2.0 * ops.sqrt(ops.where(largest == i, 1.0 + diagonal, 1.0))
+        if i == 0:
+            candidates.append(((r21 - r12) / s, 0.25 * s, (r10 + r01) / s, (r20 + r02) / s))
+        elif i == 1:
+            candidates.append(((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r21 + r12) / s))
+        else:
+            candidates.append(((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s))
+    return tuple(  # type: ignore[return-value]
+        ops.where(
+            positive,
+            q[a],
+            ops.where(
+                largest == 0,
+                candidates[0][a],
+                ops.where(largest == 1, candidates[1][a], candidates[2][a]),
+            ),
+        )
+        for a in range(4)
+    )
 
 
 __all__ = [

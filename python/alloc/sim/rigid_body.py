@@ -2,16 +2,20 @@
 
 State `s` is a flat list of floats: position (3, world), velocity (3, world), attitude
 quaternion `q = (w, x, y, z)` taking body to world (4), body rates (3), then any actuator
-states the vehicle appends. Plain floats and `math` keep a 1 kHz loop cheap in Python.
+states the vehicle appends. Plain floats and `math` keep a 1 kHz loop cheap in Python;
+with `ops=numeric.ARRAY` the same laws step k states at once, `s` then of shape (n, k).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from typing import Any
+
+from alloc.sim.numeric import SCALAR
 
 Vec3 = tuple[float, float, float]
-Derivative = Callable[[float, list[float]], list[float]]
+Derivative = Callable[[float, Any], Any]
 
 POS, VEL, QUAT, RATE, ACT = 0, 3, 6, 10, 13
 
@@ -27,6 +31,12 @@ def rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
         vy + w * ty + z * tx - x * tz,
         vz + w * tz + x * ty - y * tx,
     )
+
+
+def rotate_z(q: Any, v: Any) -> tuple[Any, Any, Any]:
+    """`R(q) (0, 0, v)`: the body z axis, scaled by `v`, in world axes."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    return 2 * v * (w * y + x * z), 2 * v * (y * z - w * x), v * (1 - 2 * (x * x + y * y))
 
 
 def rotate_inverse(q: Sequence[float], v: Sequence[float]) -> Vec3:
@@ -64,16 +74,18 @@ def rigid_body_derivative(
     ]
 
 
-def rk4_step(f: Derivative, t: float, s: list[float], dt: float) -> list[float]:
+def rk4_step(f: Derivative, t: float, s: Any, dt: float, ops: Any = SCALAR) -> Any:
     """One classical Runge–Kutta step, then the quaternion renormalised."""
     k1 = f(t, s)
-    k2 = f(t + dt / 2, [a + dt / 2 * b for a, b in zip(s, k1)])
-    k3 = f(t + dt / 2, [a + dt / 2 * b for a, b in zip(s, k2)])
-    k4 = f(t + dt, [a + dt * b for a, b in zip(s, k3)])
-    out = [a + dt / 6 * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(s, k1, k2, k3, k4)]
-    norm = math.sqrt(sum(x * x for x in out[QUAT : QUAT + 4]))
+    k2 = f(t + dt / 2, ops.axpy(s, dt / 2, k1))
+    k3 = f(t + dt / 2, ops.axpy(s, dt / 2, k2))
+    k4 = f(t + dt, ops.axpy(s, dt, k3))
+    # s + dt/6 (k1 + 2 k2 + 2 k3 + k4), summed left to right.
+    out = ops.axpy(s, dt / 6, ops.axpy(ops.axpy(ops.axpy(k1, 2.0, k2), 2.0, k3), 1.0, k4))
+    q = out[QUAT : QUAT + 4]
+    norm = ops.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
     for i in range(QUAT, QUAT + 4):
-        out[i] /= norm
+        out[i] = out[i] / norm
     return out
 
 
@@ -90,16 +102,16 @@ def euler_to_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, f
     )
 
 
-def quaternion_to_euler(q: Sequence[float]) -> Vec3:
+def quaternion_to_euler(q: Any, ops: Any = SCALAR) -> tuple[Any, Any, Any]:
     """Unit quaternion to ZYX Euler angles (roll, pitch, yaw), rad."""
     w, x, y, z = q
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    roll = ops.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = ops.asin_clipped(2 * (w * y - z * x))
+    yaw = ops.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     return roll, pitch, yaw
 
 
-def attitude_error(q: Sequence[float], q_ref: Sequence[float]) -> Vec3:
+def attitude_error(q: Any, q_ref: Any, ops: Any = SCALAR) -> tuple[Any, Any, Any]:
     """Rotation vector (body axes, rad) taking the attitude `q` to `q_ref`, shortest way."""
     w, x, y, z = q
     rw, rx, ry, rz = q_ref
@@ -108,13 +120,17 @@ def attitude_error(q: Sequence[float], q_ref: Sequence[float]) -> Vec3:
     ex = w * rx - x * rw - y * rz + z * ry
     ey = w * ry + x * rz - y * rw - z * rx
     ez = w * rz - x * ry + y * rx - z * rw
-    if ew < 0:
-        ew, ex, ey, ez = -ew, -ex, -ey, -ez
-    n = math.sqrt(ex * ex + ey * ey + ez * ez)
-    if n < 1e-12:
-        return 2 * ex, 2 * ey, 2 * ez
-    angle = 2 * math.atan2(n, ew)
-    return angle * ex / n, angle * ey / n, angle * ez / n
+    sign = ops.where(ew < 0, -1.0, 1.0)
+    ew, ex, ey, ez = sign * ew, sign * ex, sign * ey, sign * ez
+    n = ops.sqrt(ex * ex + ey * ey + ez * ez)
+    small = n < 1e-12
+    angle = 2 * ops.atan2(n, ew)
+    d = ops.nonzero(n)
+    return (
+        ops.where(small, 2 * ex, angle * ex / d),
+        ops.where(small, 2 * ey, angle * ey / d),
+        ops.where(small, 2 * ez, angle * ez / d),
+    )
 
 
 def wrap_angle(a: float) -> float:

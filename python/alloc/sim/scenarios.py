@@ -128,20 +128,41 @@ def yaw_steps(t: float, period: float = 5.0, amplitude: float = math.pi / 2) -> 
     return (0.0, amplitude, 0.0, -amplitude)[k % 4] if k > 0 else 0.0
 
 
+#: Why a run stopped, by the codes of `crash_codes` (0: it did not).
+CRASH_REASONS = (None, "divergence", "ground contact", "attitude")
+
+
+def crash_codes(
+    position: np.ndarray, velocity: np.ndarray, euler: np.ndarray, ground: float, upward_z: bool
+) -> np.ndarray:
+    """Per column (one per run; rows x, y, z), the index in `CRASH_REASONS` of the first
+    crash criterion it meets."""
+    altitude = position[2] if upward_z else -position[2]
+    finite = np.isfinite(position).all(0) & np.isfinite(velocity).all(0) & np.isfinite(euler).all(0)
+    divergence = ~finite | (np.abs(position).max(0) > 1e3)
+    ground_contact = (altitude <= ground) & (np.sqrt((velocity * velocity).sum(0)) > 1.0)
+    attitude = (np.abs(euler[0]) > math.radians(80)) | (np.abs(euler[1]) > math.radians(80))
+    return np.where(divergence, 1, np.where(ground_contact, 2, np.where(attitude, 3, 0)))
+
+
 def _crash(
     position: Sequence[float], velocity: Sequence[float], euler: Vec3, ground: float, upward_z: bool
 ) -> str | None:
-    altitude = position[2] if upward_z else -position[2]
-    if (
-        not all(math.isfinite(x) for x in (*position, *velocity, *euler))
-        or max(map(abs, position)) > 1e3
-    ):
-        return "divergence"
-    if altitude <= ground and math.sqrt(sum(v * v for v in velocity)) > 1.0:
-        return "ground contact"
-    if abs(euler[0]) > math.radians(80) or abs(euler[1]) > math.radians(80):
-        return "attitude"
-    return None
+    p, v, e = (np.array(x, dtype=float).reshape(3, 1) for x in (position, velocity, euler))
+    return CRASH_REASONS[int(crash_codes(p, v, e, ground, upward_z)[0])]
+
+
+def finish(
+    res: SimResult, crashed: str | None, crash_time: float | None, saturated: int, calls: int
+) -> None:
+    """Fills in `res.metrics`."""
+    res.metrics = _metrics(res)
+    res.metrics.update(
+        crashed=crashed is not None,
+        crash_reason=crashed,
+        crash_time=crash_time,
+        saturated_fraction=saturated / max(1, calls),
+    )
 
 
 def _metrics(res: SimResult) -> dict[str, Any]:
@@ -260,6 +281,9 @@ def _run(
         p_ref, att_ref = position_ref(t), attitude_ref(t)
         seen.append(state)
         u = controller(seen.popleft(), p_ref, att_ref if tilt else att_ref[2], dt)
+        if not all(map(math.isfinite, u)):
+            crashed, crash_time = "divergence", t
+            break
         r = allocator.allocate(u)
         if k == 0:
             _check_first_result(r, allocator_name, plant, tilt)
@@ -311,13 +335,7 @@ def _run(
         achieved=np.array(rows["a"]),
         tilt=np.array(rows["tilt"]) if tilt else None,
     )
-    res.metrics = _metrics(res)
-    res.metrics.update(
-        crashed=crashed is not None,
-        crash_reason=crashed,
-        crash_time=crash_time,
-        saturated_fraction=saturated / max(1, calls),
-    )
+    finish(res, crashed, crash_time, saturated, calls)
     if tilt:
         res.metrics["violations"] = int(violations)
     return res
