@@ -101,7 +101,7 @@ class HexacopterPlant:
 
     hexa: alloc.Hexacopter
     mass: Real = 2.8
-    inertia: Vec3 = (0.084673, 0.090899, 0.130068)
+    inertia: Any = (0.084673, 0.090899, 0.130068)
     rotor_time_constant: Real = 0.02
     drag_linear: Real = 0.3
     drag_quadratic: Real = 0.1
@@ -111,7 +111,8 @@ class HexacopterPlant:
 
     def __post_init__(self) -> None:
         self.matrix = self.ops.matrix(self.hexa.allocation_matrix)
-        self.omega_min, self.omega_max = self.hexa.omega_min, self.hexa.omega_max
+        self.omega_min: Real = self.hexa.omega_min
+        self.omega_max: Real = self.hexa.omega_max
         self.command: Any = [0.0] * 6
         # (rotor index, time, effectiveness), applied in order: the last started holds.
         self.layers: list[tuple[int, Real, Real]] = [
@@ -148,7 +149,7 @@ class HexacopterPlant:
             rate = (cmd - w) / self.rotor_time_constant
             # The speed limits hold for the motor itself, whatever it is told.
             d.append(ops.where(((w >= hi) & (rate > 0)) | ((w <= lo) & (rate < 0)), 0.0, rate))
-        return d
+        return ops.state(d)
 
     def initial_state(self, position: Vec3, yaw: float = 0.0) -> list[float]:
         hover = math.sqrt(self.mass * GRAVITY / (6 * self.hexa.mu))
@@ -175,19 +176,19 @@ class CascadedController:
 
     gains: Gains = field(default_factory=Gains)
     mass: Real = 2.8
-    inertia: Vec3 = (0.084673, 0.090899, 0.130068)
+    inertia: Any = (0.084673, 0.090899, 0.130068)
     ops: Any = SCALAR
 
     def __post_init__(self) -> None:
         self.integral: list[Real] = [0.0, 0.0, 0.0]
 
-    def __call__(self, s: Any, position_ref: Vec3, yaw_ref: Real, dt: float) -> list[Real]:
+    def __call__(self, s: Any, position_ref: Vec3, yaw_ref: Real, dt: Real) -> list[Real]:
         g, ops = self.gains, self.ops
         p, v, q, w = s[0:3], s[VEL : VEL + 3], s[QUAT : QUAT + 4], s[RATE : RATE + 3]
         v_ref = [g.position * (r - x) for r, x in zip(position_ref, p)]
         norm = ops.sqrt(v_ref[0] * v_ref[0] + v_ref[1] * v_ref[1] + v_ref[2] * v_ref[2])
-        fast = norm > g.max_speed
-        v_ref = [ops.where(fast, x * g.max_speed / ops.nonzero(norm), x) for x in v_ref]
+        limit_speed = ops.minimum(1.0, g.max_speed / ops.nonzero(norm))
+        v_ref = [x * limit_speed for x in v_ref]
         err = [r - x for r, x in zip(v_ref, v)]
         self.integral = [i + e * dt for i, e in zip(self.integral, err)]
         acc = [g.velocity * e + g.velocity_integral * i for e, i in zip(err, self.integral)]
@@ -196,8 +197,8 @@ class CascadedController:
         horizontal = ops.hypot(f[0], f[1])
         limit = -f[2] * ops.tan(g.max_tilt)
         tilted = (f[2] < 0) & (horizontal > limit)
-        scale = limit / ops.nonzero(horizontal)
-        f[0], f[1] = ops.where(tilted, f[0] * scale, f[0]), ops.where(tilted, f[1] * scale, f[1])
+        scale = ops.where(tilted, limit / ops.nonzero(horizontal), 1.0)
+        f[0], f[1] = f[0] * scale, f[1] * scale
         body_z = rotate_z(q, 1.0)
         thrust = ops.positive_part(-(f[0] * body_z[0] + f[1] * body_z[1] + f[2] * body_z[2]))
         q_ref = _attitude_from_thrust(f, yaw_ref, ops)

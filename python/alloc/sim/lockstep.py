@@ -21,7 +21,7 @@ import numpy as np
 import alloc
 from alloc.sim import overrides as ov
 from alloc.sim import scenarios as sc
-from alloc.sim.hexacopter import YAW_GAINS, CascadedController, Failure, Gains, HexacopterPlant
+from alloc.sim.hexacopter import CascadedController, Failure, Gains, HexacopterPlant
 from alloc.sim.numeric import ARRAY
 from alloc.sim.progress import bar
 from alloc.sim.rigid_body import ACT, quaternion_to_euler, rk4_step
@@ -119,10 +119,11 @@ def run_chunk(
 
 
 def _common(values: list[Any]) -> Any:
-    """One float if every variant has it, else an array (k,)."""
+    """One value if every variant has it (a 0-d array: NumPy multiplies an array by it
+    faster than by a Python float), else an array (k,)."""
     first = values[0]
     if all(v == first for v in values):
-        return float(first)
+        return np.array(float(first))
     return np.array(values, dtype=float)
 
 
@@ -162,10 +163,7 @@ def _lockstep(
             allocators[key] = (label, obj, [])
         allocators[key][2].append(i)
         labels.append(allocators[key][0])
-    failures = [
-        tuple(f if isinstance(f, Failure) else Failure(f, o["failure_time"]) for f in o["failures"])
-        for o in os_
-    ]
+    failures = [sc.failures_of(o) for o in os_]
     masses = [o["mass"] for o in os_]
     mass = _common(masses)
     plant = HexacopterPlant(
@@ -178,27 +176,29 @@ def _lockstep(
         ops=ARRAY,
     )
     plant.layers = _failure_layers(failures)
-    yaw = [
-        YAW_GAINS[o["yaw_gains"]] if isinstance(o["yaw_gains"], str) else o["yaw_gains"]
-        for o in os_
-    ]
+    controller_inertia = tuple(np.array(j) for j in plant.inertia)
+    plant.inertia = controller_inertia
+    plant.omega_min, plant.omega_max = np.array(hexa.omega_min), np.array(hexa.omega_max)
+    yaw = [sc.yaw_gain_pair(o) for o in os_]
     gains = Gains(
         yaw=_common([y[0] for y in yaw]),
         yaw_rate=_common([y[1] for y in yaw]),
         **{f: _common([o[key] for o in os_]) for key, f in ov.HEXA_GAINS.items()},
     )
-    controller = CascadedController(gains, mass=mass, ops=ARRAY)
+    controller = CascadedController(gains, mass=mass, inertia=controller_inertia, ops=ARRAY)
     start = (0.0, 0.0, -sc.HOVER_ALTITUDE)
     state = np.array(
         [HexacopterPlant(hexa, mass=m).initial_state(start) for m in masses], dtype=float
     ).T.copy()
     yaw_flags = np.array([o["yaw_steps"] for o in os_])
     dt, every = o0["dt"], o0["record_every"]
+    step_0d = np.array(dt)
     steps = round(o0["duration"] / dt)
     seen = deque([state] * ov.delay_steps(o0, "sensor_delay"))
     omega = state[ACT : ACT + 6].T.copy()
     achieved = np.zeros((k, 4))
     pending = deque([omega.copy()] * ov.delay_steps(o0, "actuator_delay"))
+    groups = [(label, obj, np.array(members)) for label, obj, members in allocators.values()]
     alive = np.ones(k, dtype=bool)
     calls = np.zeros(k, dtype=np.int64)
     saturated = np.zeros(k, dtype=np.int64)
@@ -211,28 +211,34 @@ def _lockstep(
         for step in range(steps):
             t = step * dt
             calls += alive
-            yaw_ref = np.where(yaw_flags, sc.yaw_steps(t), 0.0)
+            yaw_ref = _yaw_reference(yaw_flags, t)
             seen.append(state)
-            u = np.array(controller(seen.popleft(), start, yaw_ref, dt), dtype=float)
+            u = np.array(controller(seen.popleft(), start, yaw_ref, step_0d), dtype=float)
             u = np.broadcast_to(u, (4, k)).T.copy()
             bad = alive & ~np.isfinite(u).all(axis=1)
             for j in np.flatnonzero(bad):
                 crash[j], crash_time[j] = "divergence", t
             alive &= ~bad
-            for label, obj, members in allocators.values():
-                idx = np.array(members)[alive[members]]
-                if idx.size:
+            everyone = alive.all()
+            for label, obj, members in groups:
+                idx: Any = members if everyone else members[alive[members]]
+                if everyone and len(groups) == 1:
+                    idx = slice(None)  # views, not copies
+                if isinstance(idx, slice) or idx.size:
                     _allocate(
                         label, obj, u, idx, omega, achieved, saturated, checked, plant, step, t
                     )
-            pending.append(omega.copy())
-            plant.command = pending.popleft().T
+            if pending:
+                pending.append(omega.copy())
+                plant.command = pending.popleft().T
+            else:  # a view: `omega` changes only at the next step's allocation
+                plant.command = omega.T
             if step % every == 0:
                 euler: np.ndarray = np.array(quaternion_to_euler(state[6:10], ARRAY))
                 records["t"].append(t)
                 records["p"].append(state[0:3].T.copy())
                 records["e"].append(euler.T)
-                records["y"].append(yaw_ref)
+                records["y"].append(np.broadcast_to(yaw_ref, (k,)))
                 records["w"].append(state[ACT : ACT + 6].T.copy())
                 records["u"].append(u)
                 records["a"].append(achieved.copy())
@@ -262,11 +268,20 @@ def _lockstep(
     ]
 
 
+def _yaw_reference(flags: np.ndarray, t: float) -> Any:
+    """The yaw steps for the variants that fly them (a float when all or none do)."""
+    if flags.all():
+        return sc.yaw_steps(t)
+    if not flags.any():
+        return 0.0
+    return np.where(flags, sc.yaw_steps(t), 0.0)
+
+
 def _allocate(
     label: str,
     obj: Any,
     u: np.ndarray,
-    idx: np.ndarray,
+    idx: Any,
     omega: np.ndarray,
     achieved: np.ndarray,
     saturated: np.ndarray,
@@ -275,13 +290,14 @@ def _allocate(
     step: int,
     t: float,
 ) -> None:
-    """The allocations of rows `idx` of `u` into `omega`, `achieved`, `saturated`."""
+    """The allocations of rows `idx` (indices or a slice) of `u` into `omega`,
+    `achieved`, `saturated`."""
     if isinstance(obj, BATCH_ALLOCATORS):
         r = obj.allocate_batch(u[idx])
         omega[idx], achieved[idx] = r.omega, r.achieved
         saturated[idx] += r.saturated
         return
-    for i in idx:
+    for i in np.arange(len(u))[idx]:
         r = obj.allocate(u[i].tolist())
         if i not in checked:
             sc._check_first_result(r, label, plant, False)

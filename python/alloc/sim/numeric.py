@@ -9,6 +9,7 @@ many other runs share its arrays.
 from __future__ import annotations
 
 import math
+import operator
 from typing import Any
 
 import numpy as np
@@ -45,6 +46,17 @@ class Scalar:
     def all(condition: Any) -> bool:
         return bool(condition)
 
+    minimum = staticmethod(min)
+
+    @staticmethod
+    def sign(negative: bool) -> float:
+        return -1.0 if negative else 1.0
+
+    @staticmethod
+    def state(d: list[float]) -> list[float]:
+        """A derivative in the form `axpy` takes (an array (n, k) in lockstep)."""
+        return d
+
     @staticmethod
     def axpy(s: list[float], h: float, k: list[float]) -> list[float]:
         """`s + h k`, component by component."""
@@ -65,7 +77,7 @@ class Scalar:
 
     @staticmethod
     def matvec(matrix: list[list[float]], x: list[float]) -> list[float]:
-        return [sum(a * v for a, v in zip(row, x)) for row in matrix]
+        return [sum(map(operator.mul, row, x)) for row in matrix]
 
 
 def _on_floats(scalar: Any, array: Any) -> Any:
@@ -101,11 +113,24 @@ class Array:
 
     @staticmethod
     def nonzero(x: np.ndarray) -> np.ndarray:
-        return np.where(x == 0, 1.0, x)
+        return x + (x == 0)  # cheaper than np.where, and exact
 
     @staticmethod
     def all(condition: Any) -> bool:
-        return bool(np.all(condition))
+        return bool(condition.all()) if isinstance(condition, np.ndarray) else bool(condition)
+
+    @staticmethod
+    def minimum(a: Any, b: Any) -> Any:
+        return np.minimum(a, b)
+
+    @staticmethod
+    def sign(negative: Any) -> Any:
+        """−1 where `negative`, else 1."""
+        return 1.0 - 2.0 * negative
+
+    @staticmethod
+    def state(d: list[Any]) -> np.ndarray:
+        return _stacked(d)
 
     @staticmethod
     def axpy(s: Any, h: float, k: Any) -> np.ndarray:
@@ -142,17 +167,20 @@ def _stacked(x: Any) -> np.ndarray:
     """A state (n, k) from its rows (k,) and blocks (m, k)."""
     if isinstance(x, np.ndarray):
         return x
-    n = sum(1 if v.ndim == 1 else len(v) for v in x)
-    out = np.empty((n, x[0].shape[-1]))
-    i = 0
+    if len(x) == 1:
+        return np.asarray(x[0])
+    pieces, rows = [], []
     for v in x:
         if v.ndim == 1:
-            out[i] = v
-            i += 1
-        else:
-            out[i : i + len(v)] = v
-            i += len(v)
-    return out
+            rows.append(v)
+            continue
+        if rows:
+            pieces.append(np.array(rows))
+            rows = []
+        pieces.append(v)
+    if rows:
+        pieces.append(np.array(rows))
+    return pieces[0] if len(pieces) == 1 else np.concatenate(pieces)
 
 
 SCALAR = Scalar()

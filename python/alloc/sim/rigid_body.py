@@ -36,7 +36,7 @@ def rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
 def rotate_z(q: Any, v: Any) -> tuple[Any, Any, Any]:
     """`R(q) (0, 0, v)`: the body z axis, scaled by `v`, in world axes."""
     w, x, y, z = q[0], q[1], q[2], q[3]
-    return 2 * v * (w * y + x * z), 2 * v * (y * z - w * x), v * (1 - 2 * (x * x + y * y))
+    return 2.0 * v * (w * y + x * z), 2.0 * v * (y * z - w * x), v * (1.0 - 2.0 * (x * x + y * y))
 
 
 def rotate_inverse(q: Sequence[float], v: Sequence[float]) -> Vec3:
@@ -105,9 +105,9 @@ def euler_to_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, f
 def quaternion_to_euler(q: Any, ops: Any = SCALAR) -> tuple[Any, Any, Any]:
     """Unit quaternion to ZYX Euler angles (roll, pitch, yaw), rad."""
     w, x, y, z = q
-    roll = ops.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = ops.asin_clipped(2 * (w * y - z * x))
-    yaw = ops.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    roll = ops.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = ops.asin_clipped(2.0 * (w * y - z * x))
+    yaw = ops.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
     return roll, pitch, yaw
 
 
@@ -120,17 +120,12 @@ def attitude_error(q: Any, q_ref: Any, ops: Any = SCALAR) -> tuple[Any, Any, Any
     ex = w * rx - x * rw - y * rz + z * ry
     ey = w * ry + x * rz - y * rw - z * rx
     ez = w * rz - x * ry + y * rx - z * rw
-    sign = ops.where(ew < 0, -1.0, 1.0)
+    sign = ops.sign(ew < 0)
     ew, ex, ey, ez = sign * ew, sign * ex, sign * ey, sign * ez
     n = ops.sqrt(ex * ex + ey * ey + ez * ez)
-    small = n < 1e-12
-    angle = 2 * ops.atan2(n, ew)
-    d = ops.nonzero(n)
-    return (
-        ops.where(small, 2 * ex, angle * ex / d),
-        ops.where(small, 2 * ey, angle * ey / d),
-        ops.where(small, 2 * ez, angle * ez / d),
-    )
+    # angle / n, and its limit 2 as n → 0
+    scale = ops.where(n < 1e-12, 2.0, 2.0 * ops.atan2(n, ew) / ops.nonzero(n))
+    return scale * ex, scale * ey, scale * ez
 
 
 def wrap_angle(a: float) -> float:

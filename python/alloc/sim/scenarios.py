@@ -454,14 +454,25 @@ def hexacopter_wind(o: dict[str, Any]) -> Any:
     return Wind(sinusoids, gusts) if sinusoids or gusts else CALM
 
 
+def yaw_gain_pair(o: dict[str, Any]) -> tuple[float, float]:
+    """The (yaw, yaw rate) gains of settings `o`."""
+    gains = o["yaw_gains"]
+    yaw, rate = YAW_GAINS[gains] if isinstance(gains, str) else gains
+    return yaw, rate
+
+
+def failures_of(o: dict[str, Any]) -> tuple[Failure, ...]:
+    """The `Failure`s of settings `o` (a rotor number fails at `failure_time`)."""
+    return tuple(
+        f if isinstance(f, Failure) else Failure(f, o["failure_time"]) for f in o["failures"]
+    )
+
+
 def _hexa(name: str, allocator: Any, o: dict[str, Any]) -> SimResult:
     hexa = o["vehicle"] or alloc.Hexacopter.ducard_hua_2023()
     label, allocator = _hexa_allocator(allocator, hexa, o)
-    yaw_gains = o["yaw_gains"]
-    yaw, yaw_rate = YAW_GAINS[yaw_gains] if isinstance(yaw_gains, str) else yaw_gains
-    failures = tuple(
-        f if isinstance(f, Failure) else Failure(f, o["failure_time"]) for f in o["failures"]
-    )
+    yaw, yaw_rate = yaw_gain_pair(o)
+    failures = failures_of(o)
     mass = o["mass"]
     plant = HexacopterPlant(
         hexa,
