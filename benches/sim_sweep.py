@@ -83,6 +83,16 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         f"| `sweep` of 1 variant per simulated 10 s | {out['sweep_k1_per_10s']:.2f} | |"
         f" {out['sweep_k1_per_10s'] / out['run_scenario_per_10s_median']:.1f}× slower |"
     )
+    # Larger sweeps against the same baseline (its mean CPU time per run).
+    per_run = cpu_single / len(vs)
+    for factor in (4,):
+        many = variants(factor * len(vs))
+        _, cpu_many, _ = _timed(lambda many=many: sweep(args.scenario, "wca", many, **common))
+        out[f"speedup_cpu_{len(many)}"] = per_run * len(many) / cpu_many
+        print(
+            f"| `sweep`, {len(many)} variants (against {len(many)} × the mean baseline run) |"
+            f" | {cpu_many:.2f} | {out[f'speedup_cpu_{len(many)}']:.1f}× CPU |"
+        )
     assert all(not r.metrics["crashed"] for r in results)
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
