@@ -252,11 +252,12 @@ def _lockstep(
             new = rk4_step(plant.derivative, t, state, dt, ARRAY)
             state = np.where(alive, new, state)
             advance(1)
+    stacked = {key: np.array(rows) for key, rows in records.items()}
     return [
         _result(
             name,
             labels[i],
-            records,
+            stacked,
             i,
             int(rows[i]),
             crash[i],
@@ -317,7 +318,7 @@ def _allocate(
 def _result(
     name: str,
     label: str,
-    records: dict[str, list[Any]],
+    records: dict[str, Any],
     i: int,
     n: int,
     crashed: Any,
@@ -326,9 +327,10 @@ def _result(
     calls: int,
 ) -> sc.SimResult:
     def column(key: str) -> np.ndarray:
-        return np.array([r[i] for r in records[key][:n]])
+        rows = records[key]
+        return np.ascontiguousarray(rows[:n, i]) if n else np.array([])
 
-    yaw = np.array([r[i] for r in records["y"][:n]])
+    yaw = column("y")
     res = sc.SimResult(
         scenario=name,
         allocator=label,

@@ -130,6 +130,9 @@ class Array:
 
     @staticmethod
     def state(d: list[Any]) -> np.ndarray:
+        # The plant's derivative: rows (k,), then the rotors as one block (m, k).
+        if len(d) > 1 and d[-1].ndim == 2:
+            return np.concatenate((np.array(d[:-1]), d[-1]))
         return _stacked(d)
 
     @staticmethod
