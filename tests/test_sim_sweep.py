@@ -77,16 +77,9 @@ def test_objects_with_only_allocate_are_called_row_by_row():
     assert {r.allocator for r in results} == {"RowByRow"}
     for v, r in zip(variants, results):
         assert_same_run(r, sim.run_scenario("wind", RowByRow(), **{**COMMON, **v}))
-        assert_same_run(r, sim.run_scenario("wind", "cca", **{**COMMON, **v}) | _label("RowByRow"))
-
-
-def _label(name):
-    class Relabel:
-        def __ror__(self, r):
-            r.allocator = name
-            return r
-
-    return Relabel()
+        by_name = sim.run_scenario("wind", "cca", **{**COMMON, **v})
+        by_name.allocator = "RowByRow"  # the same allocator, called by its name
+        assert_same_run(r, by_name)
 
 
 def test_a_crashed_variant_freezes_and_leaves_the_others_alone():
