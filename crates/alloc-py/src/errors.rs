@@ -4,6 +4,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use multirotor_alloc::MultirotorError;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
@@ -100,6 +101,20 @@ impl From<TiltError> for Error {
             }
             TiltError::NonFiniteInput { .. } => NonFiniteInputError::new_err(message),
             TiltError::SvdNotConverged { .. } | TiltError::Setup(_) => AllocError::new_err(message),
+        })
+    }
+}
+
+impl From<MultirotorError> for Error {
+    fn from(err: MultirotorError) -> Self {
+        let message = err.to_string();
+        Self(match err {
+            MultirotorError::InvalidParameter { .. }
+            | MultirotorError::RotorCount { .. }
+            | MultirotorError::UnknownOption { .. } => InvalidParameterError::new_err(message),
+            MultirotorError::NonFiniteInput { .. } => NonFiniteInputError::new_err(message),
+            MultirotorError::LengthMismatch { .. } => InvalidInputError::new_err(message),
+            MultirotorError::SolverFailed { .. } => AllocError::new_err(message),
         })
     }
 }
