@@ -28,7 +28,11 @@ from alloc._alloc import (
     Hexacopter,
     InvalidInputError,
     InvalidParameterError,
+    Multirotor,
+    MultirotorAllocation,
+    MultirotorBatch,
     NonFiniteInputError,
+    PseudoInverse,
     Reachable,
     Rotor,
     TiltAllocation,
@@ -38,6 +42,7 @@ from alloc._alloc import (
     TiltRelaxed,
     TiltRotorVehicle,
     __version__,
+    rate_bounds,
     reachable,
 )
 
@@ -50,7 +55,11 @@ __all__ = [
     "Hexacopter",
     "InvalidInputError",
     "InvalidParameterError",
+    "Multirotor",
+    "MultirotorAllocation",
+    "MultirotorBatch",
     "NonFiniteInputError",
+    "PseudoInverse",
     "Reachable",
     "Rotor",
     "TiltAllocation",
@@ -60,5 +69,6 @@ __all__ = [
     "TiltRelaxed",
     "TiltRotorVehicle",
     "__version__",
+    "rate_bounds",
     "reachable",
 ]

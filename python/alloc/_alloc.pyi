@@ -17,7 +17,11 @@ __all__ = [
     "Hexacopter",
     "InvalidInputError",
     "InvalidParameterError",
+    "Multirotor",
+    "MultirotorAllocation",
+    "MultirotorBatch",
     "NonFiniteInputError",
+    "PseudoInverse",
     "Reachable",
     "Rotor",
     "TiltAllocation",
@@ -28,6 +32,7 @@ __all__ = [
     "TiltRotorVehicle",
     "WcaPlan",
     "__version__",
+    "rate_bounds",
     "reachable",
 ]
 
@@ -408,3 +413,153 @@ class TiltPseudoInverse:
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
     def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
     def __getnewargs__(self) -> tuple[TiltRotorVehicle]: ...
+
+_Axis = Literal["T", "L", "M", "N"]
+
+@final
+class Multirotor:
+    """A multirotor with n fixed rotors (4 ≤ n ≤ 16): v = [T, L, M, N] = A u."""
+
+    def __new__(
+        cls,
+        effectiveness: _ArrayLike,
+        lower: _ArrayLike,
+        upper: _ArrayLike,
+        *,
+        squared_speeds: bool = False,
+    ) -> Multirotor: ...
+    @staticmethod
+    def from_rotors(
+        positions: _ArrayLike,
+        spins: _ArrayLike,
+        kf: float,
+        km: float,
+        omega_min: float,
+        omega_max: float,
+    ) -> Multirotor: ...
+    @staticmethod
+    def from_hexacopter(hexa: Hexacopter) -> Multirotor: ...
+    @staticmethod
+    def quad_x(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @staticmethod
+    def quad_plus(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @staticmethod
+    def hex_x(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @staticmethod
+    def hex_plus(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @staticmethod
+    def octo_x(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @staticmethod
+    def coaxial_x8(
+        *, arm: float, kf: float, km: float, omega_min: float, omega_max: float
+    ) -> Multirotor: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def effectiveness(self) -> npt.NDArray[_Float]:
+        """A, shape (4, n)."""
+    @property
+    def lower(self) -> npt.NDArray[_Float]: ...
+    @property
+    def upper(self) -> npt.NDArray[_Float]: ...
+    @property
+    def squared_speeds(self) -> bool: ...
+    def with_effectiveness(self, eta: _ArrayLike) -> Multirotor: ...
+    def lost_axes(self) -> tuple[_Axis, ...]: ...
+    def __getnewargs_ex__(
+        self,
+    ) -> tuple[
+        tuple[npt.NDArray[_Float], npt.NDArray[_Float], npt.NDArray[_Float]], dict[str, bool]
+    ]: ...
+
+@final
+class MultirotorAllocation:
+    """One allocation on a Multirotor."""
+
+    @property
+    def u(self) -> npt.NDArray[_Float]: ...
+    @property
+    def omega(self) -> npt.NDArray[_Float] | None: ...
+    @property
+    def achieved(self) -> npt.NDArray[_Float]: ...
+    @property
+    def saturated(self) -> bool: ...
+    @property
+    def thrust_limited(self) -> bool: ...
+    @property
+    def torque_limited(self) -> bool: ...
+    @property
+    def yaw_limited(self) -> bool: ...
+    @property
+    def lost_axes(self) -> tuple[_Axis, ...]: ...
+
+@final
+class MultirotorBatch:
+    """Allocations of a batch, one row per command."""
+
+    @property
+    def u(self) -> npt.NDArray[_Float]: ...
+    @property
+    def omega(self) -> npt.NDArray[_Float] | None: ...
+    @property
+    def achieved(self) -> npt.NDArray[_Float]: ...
+    @property
+    def saturated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def thrust_limited(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def torque_limited(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def yaw_limited(self) -> npt.NDArray[np.bool_]: ...
+    def __len__(self) -> int: ...
+
+class _GeneralAllocator:
+    """What every general multirotor allocator offers (not a runtime class)."""
+
+    @property
+    def vehicle(self) -> Multirotor: ...
+    @property
+    def current_vehicle(self) -> Multirotor: ...
+    @property
+    def effectiveness(self) -> list[float]: ...
+    def allocate(
+        self,
+        command: _ArrayLike,
+        lower: _ArrayLike | None = None,
+        upper: _ArrayLike | None = None,
+    ) -> MultirotorAllocation: ...
+    def allocate_batch(
+        self,
+        commands: _ArrayLike,
+        lower: _ArrayLike | None = None,
+        upper: _ArrayLike | None = None,
+        out: MultirotorBatch | None = None,
+    ) -> MultirotorBatch: ...
+    def set_effectiveness(self, eta: _ArrayLike) -> None: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[Multirotor], dict[str, object]]: ...
+    def __getstate__(self) -> list[float]: ...
+    def __setstate__(self, eta: _ArrayLike) -> None: ...
+
+@final
+class PseudoInverse(_GeneralAllocator):
+    """u = A⁺ v, then clipped (CCA for any vehicle); rank loss drops axes."""
+
+    def __new__(cls, vehicle: Multirotor) -> PseudoInverse: ...
+
+def rate_bounds(
+    previous: _ArrayLike,
+    rate: _ArrayLike,
+    dt: float,
+    lower: _ArrayLike,
+    upper: _ArrayLike,
+) -> tuple[npt.NDArray[_Float], npt.NDArray[_Float]]: ...

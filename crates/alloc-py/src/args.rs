@@ -450,3 +450,47 @@ pub(crate) fn asarray<'py>(
 ) -> Result<Bound<'py, PyAny>> {
     Ok(numpy_attr(&NP_ASARRAY, py, "asarray")?.call1((values, dtype))?)
 }
+
+/// Real values of any shape, as `(shape, values in C order)`; `Err` names `name` (a
+/// parameter).
+pub(crate) fn real_values(ob: &Bound<'_, PyAny>, name: &str) -> Result<(Vec<usize>, Vec<f64>)> {
+    let fail = |why: String| {
+        Error::parameter(format!(
+            "{name} must be real numbers: {why} (given {})",
+            describe(ob)
+        ))
+    };
+    let array = real_array(ob).map_err(fail)?;
+    let typed = array
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| fail("it is not an array".into()))?;
+    let shape = typed.shape().to_vec();
+    let values = typed.to_vec().map_err(PyErr::from)?;
+    Ok((shape, values))
+}
+
+/// A per-rotor parameter: a real scalar (the same for every rotor) or shape `(n,)`; with
+/// `rows`, also shape `(rows, n)` (one row per command). Values in C order.
+pub(crate) fn per_rotor(
+    ob: &Bound<'_, PyAny>,
+    name: &str,
+    n: usize,
+    rows: Option<usize>,
+) -> Result<Vec<f64>> {
+    let (shape, values) = real_values(ob, name)?;
+    match (shape.as_slice(), rows) {
+        ([], _) => Ok(vec![values.first().copied().unwrap_or(f64::NAN); n]),
+        ([len], _) if *len == n => Ok(values),
+        ([k, len], Some(r)) if *k == r && *len == n => Ok(values),
+        _ => {
+            let allowed = match rows {
+                Some(r) => format!("a scalar, shape ({n},) or ({r}, {n})"),
+                None => format!("a scalar or shape ({n},)"),
+            };
+            Err(Error::parameter(format!(
+                "{name} must be {allowed}, got shape {}",
+                shape_tuple(&shape)
+            )))
+        }
+    }
+}

@@ -14,6 +14,8 @@ mod batch;
 mod buffers;
 mod errors;
 mod hexa;
+mod multirotor;
+mod multirotor_alloc;
 mod tilt;
 mod tilt_alloc;
 mod values;
@@ -24,6 +26,8 @@ fn _alloc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     hexa::register(m)?;
     tilt::register(m)?;
     tilt_alloc::register(m)?;
+    multirotor::register(m)?;
+    multirotor_alloc::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // The unpickling helpers (`_allocation`, ...) are importable but not exported.
     let all = m.index()?;

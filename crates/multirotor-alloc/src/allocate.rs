@@ -89,6 +89,11 @@ impl Allocation {
     pub fn u(&self) -> &[f64] {
         self.u.get(..self.n).unwrap_or(&[])
     }
+    /// Rotor speeds `ω = √u` (rad/s) for a vehicle whose `u` is squared speed (meaningless
+    /// otherwise; negative `u` gives 0).
+    pub fn omega(&self) -> [f64; MAX_ROTORS] {
+        self.u.map(|x| x.max(0.0).sqrt())
+    }
 }
 
 /// What one allocation method writes: its law, and how it adapts to a changed `A`.

@@ -3,6 +3,7 @@
 
 use crate::allocate::{check_bounds, check_command, Allocate, Allocation, Bounds};
 use crate::error::MultirotorError;
+use crate::vehicle::Multirotor;
 
 /// Per-call bounds for a batch: `lower`/`upper` of length `n` (every row) or `k n` (row `r`
 /// uses entries `r n .. (r + 1) n`).
@@ -19,6 +20,8 @@ pub struct BatchBounds<'a> {
 pub struct BatchOutput<'a> {
     /// `u`, `k × n`.
     pub u: Option<&'a mut [f64]>,
+    /// `ω = √u`, `k × n` (see [`Allocation::omega`]).
+    pub omega: Option<&'a mut [f64]>,
     /// `A u`, `k × 4`.
     pub achieved: Option<&'a mut [[f64; 4]]>,
     /// See [`Allocation::saturated`].
@@ -55,29 +58,28 @@ fn row_bounds<'a>(bounds: &Option<BatchBounds<'a>>, n: usize, r: usize) -> Optio
     })
 }
 
-/// Allocates every row of `commands` with `allocator` into `out`. Checks every command,
-/// every row's bounds and every output's length first, so on error nothing is written and
-/// the allocator is untouched.
-pub fn allocate_batch<A: Allocate + ?Sized>(
-    allocator: &mut A,
+/// Checks a batch as [`allocate_batch`] does before its first row: bounds and output
+/// lengths, every command finite, every row's bounds valid for `veh`.
+pub fn check_batch(
+    veh: &Multirotor,
     commands: &[[f64; 4]],
     bounds: Option<BatchBounds<'_>>,
-    mut out: BatchOutput<'_>,
+    out: &BatchOutput<'_>,
 ) -> Result<(), MultirotorError> {
-    let veh = *allocator.vehicle();
     let (n, k) = (veh.n(), commands.len());
     if let Some(b) = &bounds {
-        let per_row = k.saturating_mul(n);
         let expected = if b.lower.len() == n && k != 0 {
             n
         } else {
-            per_row
+            k.saturating_mul(n)
         };
         check_len("lower", expected, b.lower.len())?;
         check_len("upper", expected, b.upper.len())?;
     }
-    if let Some(u) = &out.u {
-        check_len("u", k.saturating_mul(n), u.len())?;
+    for (name, s) in [("u", &out.u), ("omega", &out.omega)] {
+        if let Some(s) = s {
+            check_len(name, k.saturating_mul(n), s.len())?;
+        }
     }
     if let Some(a) = &out.achieved {
         check_len("achieved", k, a.len())?;
@@ -95,18 +97,34 @@ pub fn allocate_batch<A: Allocate + ?Sized>(
     for (r, command) in commands.iter().enumerate() {
         check_command(command, r)?;
         if let Some(b) = row_bounds(&bounds, n, r) {
-            check_bounds(&veh, &b)?;
+            check_bounds(veh, &b)?;
         }
     }
+    Ok(())
+}
+
+/// Allocates every row of `commands` with `allocator` into `out`. Checks everything first
+/// ([`check_batch`]), so on a bad input nothing is written and the allocator is untouched
+/// (a solver failure, [`MultirotorError::SolverFailed`], stops at its row).
+pub fn allocate_batch<A: Allocate + ?Sized>(
+    allocator: &mut A,
+    commands: &[[f64; 4]],
+    bounds: Option<BatchBounds<'_>>,
+    mut out: BatchOutput<'_>,
+) -> Result<(), MultirotorError> {
+    let n = allocator.vehicle().n();
+    check_batch(allocator.vehicle(), commands, bounds, &out)?;
     let mut result = Allocation::default();
     for (r, command) in commands.iter().enumerate() {
         allocator.allocate(*command, row_bounds(&bounds, n, r), &mut result)?;
-        if let Some(dst) = out
-            .u
-            .as_deref_mut()
-            .and_then(|u| u.get_mut(r * n..(r + 1) * n))
-        {
-            dst.copy_from_slice(result.u());
+        let span = r * n..(r + 1) * n;
+        if let Some(dst) = out.u.as_deref_mut().and_then(|u| u.get_mut(span.clone())) {
+            dst.iter_mut().zip(&result.u).for_each(|(d, s)| *d = *s);
+        }
+        if let Some(dst) = out.omega.as_deref_mut().and_then(|u| u.get_mut(span)) {
+            dst.iter_mut()
+                .zip(&result.omega())
+                .for_each(|(d, s)| *d = *s);
         }
         if let Some(dst) = out.achieved.as_deref_mut().and_then(|a| a.get_mut(r)) {
             *dst = result.achieved;

@@ -28,6 +28,7 @@
 mod allocate;
 mod batch;
 mod error;
+mod method;
 mod pinv;
 mod presets;
 mod rank;
@@ -35,8 +36,9 @@ mod rate;
 mod vehicle;
 
 pub use allocate::{axis_flags, Allocate, Allocation, AxisFlags, Bounds, Law, FLAG_TOLERANCE};
-pub use batch::{allocate_batch, BatchBounds, BatchOutput};
+pub use batch::{allocate_batch, check_batch, BatchBounds, BatchOutput};
 pub use error::MultirotorError;
+pub use method::{Kind, Method, Setting, Spec};
 pub use pinv::PseudoInverse;
 pub use presets::Frame;
 pub use rank::{prioritized_inverse, PrioritizedInverse, RANK_TOLERANCE};

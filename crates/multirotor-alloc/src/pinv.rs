@@ -3,6 +3,7 @@
 
 use crate::allocate::Law;
 use crate::error::MultirotorError;
+use crate::method::{Method, Setting, Spec};
 use crate::rank::{prioritized_inverse, PrioritizedInverse};
 use crate::vehicle::Multirotor;
 
@@ -55,5 +56,15 @@ impl Law for PseudoInverse {
             *x = gains.iter().zip(command).map(|(g, v)| g * v).sum();
         }
         Ok(())
+    }
+}
+
+impl Method for PseudoInverse {
+    const SETTINGS: &'static [Spec] = &[];
+    fn build(vehicle: &Multirotor, _settings: &[Setting]) -> Result<Self, MultirotorError> {
+        Ok(Self::new(vehicle))
+    }
+    fn settings(&self) -> Vec<Setting> {
+        Vec::new()
     }
 }

@@ -77,10 +77,12 @@ impl Multirotor {
         lower: &[f64],
         upper: &[f64],
     ) -> Result<Self, MultirotorError> {
-        Self::build(effectiveness, lower, upper, false)
+        Self::from_parts(effectiveness, lower, upper, false)
     }
 
-    pub(crate) fn build(
+    /// As [`Multirotor::new`], stating whether `u` is squared rotor speed (`ω = √u`; then
+    /// `lower` must be ≥ 0).
+    pub fn from_parts(
         effectiveness: [&[f64]; 4],
         lower: &[f64],
         upper: &[f64],
@@ -110,6 +112,14 @@ impl Multirotor {
                     Some(j),
                     y,
                     "at least lower at the same index",
+                ));
+            }
+            if squared_speeds && x < 0.0 {
+                return Err(MultirotorError::invalid(
+                    "lower",
+                    Some(j),
+                    x,
+                    "≥ 0 when u is squared rotor speed",
                 ));
             }
             *l = x;
@@ -211,7 +221,7 @@ impl Multirotor {
         let rows = a.each_ref().map(|r| r.get(..n).unwrap_or(&[]));
         let lo = [omega_min * omega_min; MAX_ROTORS];
         let hi = [omega_max * omega_max; MAX_ROTORS];
-        Self::build(
+        Self::from_parts(
             rows,
             lo.get(..n).unwrap_or(&[]),
             hi.get(..n).unwrap_or(&[]),
