@@ -23,6 +23,7 @@ __all__ = [
     "NonFiniteInputError",
     "PseudoInverse",
     "Reachable",
+    "SequentialDesaturation",
     "Rotor",
     "TiltAllocation",
     "TiltAllocator",
@@ -555,6 +556,16 @@ class PseudoInverse(_GeneralAllocator):
     """u = A⁺ v, then clipped (CCA for any vehicle); rank loss drops axes."""
 
     def __new__(cls, vehicle: Multirotor) -> PseudoInverse: ...
+
+_Airmode = Literal["disabled", "roll-pitch", "roll-pitch-yaw"]
+
+@final
+class SequentialDesaturation(_GeneralAllocator):
+    """PX4's ControlAllocationSequentialDesaturation with physical inputs."""
+
+    def __new__(
+        cls, vehicle: Multirotor, airmode: _Airmode = "disabled"
+    ) -> SequentialDesaturation: ...
 
 def rate_bounds(
     previous: _ArrayLike,

@@ -9,7 +9,7 @@ use std::sync::{Mutex, MutexGuard};
 
 use multirotor_alloc::{
     allocate_batch, check_batch, Allocate, Allocation, BatchBounds, BatchOutput, Bounds, Kind,
-    Method, Multirotor, PseudoInverse, Setting, MAX_ROTORS,
+    Method, Multirotor, PseudoInverse, SequentialDesaturation, Setting, MAX_ROTORS,
 };
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -638,5 +638,16 @@ bounded; results report lost_axes.
 
 >>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
 >>> PseudoInverse(quad).allocate([16.2, 0.0, 0.0, 0.0]).saturated
+False";
+    PySequentialDesaturation, "SequentialDesaturation", SequentialDesaturation,
+    "(vehicle, airmode='disabled')",
+    "PX4's ControlAllocationSequentialDesaturation with physical inputs: the normalised
+pseudo-inverse, then thrust, roll, pitch and yaw desaturated in PX4's order, with its 15 %
+yaw margin. airmode: \"disabled\" (thrust only reduced), \"roll-pitch\" or
+\"roll-pitch-yaw\" (thrust may be raised), PX4's MC_AIRMODE 0, 1, 2. Physical commands map
+to PX4's normalised setpoints as in docs/conventions.md.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> SequentialDesaturation(quad, airmode=\"roll-pitch\").allocate([16.2, 0.0, 0.0, 0.0]).saturated
 False";
 }

@@ -33,6 +33,7 @@ mod pinv;
 mod presets;
 mod rank;
 mod rate;
+mod sequential;
 mod vehicle;
 
 pub use allocate::{axis_flags, Allocate, Allocation, AxisFlags, Bounds, Law, FLAG_TOLERANCE};
@@ -43,6 +44,7 @@ pub use pinv::PseudoInverse;
 pub use presets::Frame;
 pub use rank::{prioritized_inverse, PrioritizedInverse, RANK_TOLERANCE};
 pub use rate::{rate_bounds, RateBounds};
+pub use sequential::{Airmode, SequentialDesaturation, MINIMUM_YAW_MARGIN};
 pub use vehicle::{Multirotor, MAX_ROTORS};
 
 /// Names of the four axes of `v`, in order.

@@ -32,7 +32,11 @@ fn dot(a: &[f64; MAX_ROTORS], b: &[f64; MAX_ROTORS]) -> f64 {
 /// lower triangular, and `A_k⁺ = Qᵀ R⁻¹`. Finite work, no iteration: unaffected by repeated
 /// singular values (the quad ×), and thrust, first, is always kept if `A` has any thrust.
 pub fn prioritized_inverse(veh: &Multirotor) -> PrioritizedInverse {
-    let a = veh.effectiveness();
+    inverse_of(veh.effectiveness(), veh.n())
+}
+
+/// [`prioritized_inverse`] of any `4 × n` matrix (columns past `n` ignored).
+pub(crate) fn inverse_of(a: &[[f64; MAX_ROTORS]; 4], n: usize) -> PrioritizedInverse {
     let mut q = [[0.0; MAX_ROTORS]; 4];
     // r[i][k]: coefficient of basis vector k in row i (lower triangular over kept rows).
     let mut r = [[0.0; 4]; 4];
@@ -88,7 +92,7 @@ pub fn prioritized_inverse(veh: &Multirotor) -> PrioritizedInverse {
                 *yi = (rhs - known) / diag;
             }
         }
-        for (j, g) in gains.iter_mut().enumerate().take(veh.n()) {
+        for (j, g) in gains.iter_mut().enumerate().take(n) {
             let value: f64 = q
                 .iter()
                 .zip(&y)
