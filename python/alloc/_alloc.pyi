@@ -21,6 +21,7 @@ __all__ = [
     "MultirotorAllocation",
     "MultirotorBatch",
     "NonFiniteInputError",
+    "PriorityMixer",
     "PseudoInverse",
     "Reachable",
     "Rotor",
@@ -556,6 +557,14 @@ class PseudoInverse(_GeneralAllocator):
     """u = A⁺ v, then clipped (CCA for any vehicle); rank loss drops axes."""
 
     def __new__(cls, vehicle: Multirotor) -> PseudoInverse: ...
+
+@final
+class PriorityMixer(_GeneralAllocator):
+    """ArduPilot's AP_MotorsMatrix::output_armed_stabilizing with physical inputs."""
+
+    def __new__(
+        cls, vehicle: Multirotor, yaw_headroom: float = 0.2, throttle_avg_max: float = 0.5
+    ) -> PriorityMixer: ...
 
 _Airmode = Literal["disabled", "roll-pitch", "roll-pitch-yaw"]
 

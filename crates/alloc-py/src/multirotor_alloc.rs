@@ -9,7 +9,7 @@ use std::sync::{Mutex, MutexGuard};
 
 use multirotor_alloc::{
     allocate_batch, check_batch, Allocate, Allocation, BatchBounds, BatchOutput, Bounds, Kind,
-    Method, Multirotor, PseudoInverse, SequentialDesaturation, Setting, MAX_ROTORS,
+    Method, Multirotor, PriorityMixer, PseudoInverse, SequentialDesaturation, Setting, MAX_ROTORS,
 };
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -649,5 +649,17 @@ to PX4's normalised setpoints as in docs/conventions.md.
 
 >>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
 >>> SequentialDesaturation(quad, airmode=\"roll-pitch\").allocate([16.2, 0.0, 0.0, 0.0]).saturated
+False";
+    PyPriorityMixer, "PriorityMixer", PriorityMixer,
+    "(vehicle, yaw_headroom=0.2, throttle_avg_max=0.5)",
+    "ArduPilot's AP_MotorsMatrix::output_armed_stabilizing with physical inputs: roll and
+pitch first, yaw limited to the room left but never below yaw_headroom, everything scaled
+into range, throttle adjusted last; factors normalised from A as ArduPilot's
+normalise_rpy_factors. yaw_headroom: MOT_YAW_HEADROOM as a fraction (PWM value x 0.001);
+throttle_avg_max: the highest average throttle used to make room for attitude; both in
+[0, 1]. Per-call bounds are honoured by clipping.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> PriorityMixer(quad).allocate([16.2, 0.0, 0.0, 0.0]).saturated
 False";
 }
