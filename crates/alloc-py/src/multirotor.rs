@@ -227,7 +227,7 @@ impl PyMultirotor {
         Ok(Self(self.0.with_effectiveness(&eta)?))
     }
     /// The axes ("T", "L", "M", "N") this A cannot produce (rank test, priority T > L > M > N,
-    /// relative tolerance 1e-3; docs/conventions.md).
+    /// relative tolerance 0.25; docs/conventions.md).
     fn lost_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         PyTuple::new(py, axis_names(self.0.lost_axes()))
     }

@@ -4,11 +4,13 @@
 use crate::vehicle::{Multirotor, MAX_ROTORS};
 
 /// An axis is lost when the part of its row of `A` that the rows before it (priority
-/// `T > L > M > N`) cannot produce is below this fraction of the row's norm: it then has
-/// less than 0.1 % of its own authority left, and inverting it would multiply its gains by
-/// 1000 or more. Structurally singular matrices (two opposite hexacopter rotors failed, one
-/// quadrotor rotor failed) leave only rounding, ~1e-16.
-pub const RANK_TOLERANCE: f64 = 1e-3;
+/// `T > L > M > N`) cannot produce is below this fraction of the row's norm. Inverting such
+/// an axis multiplies every gain, thrust's included, by about `2.3/residual` (measured on a
+/// quad × with one weak rotor and a hexacopter with a weak opposite pair): with 0.25 no gain
+/// exceeds about 9× the healthy vehicle's, where a plain pseudo-inverse reaches 100× at 1 %
+/// effectiveness. Healthy frames have residuals of 0.8 to 1; a quad loses yaw below about
+/// 11 % effectiveness of one rotor.
+pub const RANK_TOLERANCE: f64 = 0.25;
 
 /// `u = P v` solving the kept rows of `A u = v` exactly with least `‖u‖₂`, and which axes
 /// were dropped.

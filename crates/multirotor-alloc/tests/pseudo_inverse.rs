@@ -96,3 +96,35 @@ fn batch_rows_equal_single_calls() {
         assert_eq!(saturated[r], one.saturated);
     }
 }
+
+fn largest_gain(p: &PseudoInverse) -> f64 {
+    p.inverse()
+        .gains
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, g| m.max(g.abs()))
+}
+
+#[test]
+fn no_fault_multiplies_the_gains_by_more_than_ten() {
+    // A plain pseudo-inverse of these vehicles reaches 100× at eta = 0.01 (docs).
+    let quad = quad();
+    let hexa = Multirotor::from_hexacopter(&Hexacopter::ducard_hua_2023());
+    for (veh, weak) in [(quad, &[3][..]), (hexa, &[0, 3][..])] {
+        let healthy = largest_gain(&PseudoInverse::new(&veh));
+        for eta in [0.9, 0.5, 0.3, 0.2, 0.12, 0.1, 0.05, 0.01, 1e-6, 0.0] {
+            let mut e = vec![1.0; veh.n()];
+            for &j in weak {
+                e[j] = eta;
+            }
+            let faulty = veh.with_effectiveness(&e).unwrap();
+            let p = PseudoInverse::new(&faulty);
+            let ratio = largest_gain(&p) / healthy;
+            assert!(ratio <= 10.0, "eta {eta}: gains ×{ratio}");
+            // Yaw is dropped exactly when its gain would have exceeded that.
+            let lost = faulty.lost_axes();
+            assert_eq!(lost[..3], [false; 3], "eta {eta}");
+            assert_eq!(lost[3], eta < 0.11, "eta {eta}");
+        }
+    }
+}
