@@ -347,7 +347,7 @@ impl PyMultirotorBatch {
 
     /// Checks the arrays again (Python may have changed them since) and runs `state` over
     /// `cmds` into them, in GIL-free stretches.
-    fn run<L: Law2>(
+    fn run<L: Allocate + Send>(
         &self,
         py: Python<'_>,
         state: &Mutex<State<L>>,
@@ -456,10 +456,6 @@ impl PyMultirotorBatch {
         Ok(())
     }
 }
-
-/// What `run` needs of a method.
-trait Law2: Allocate + Send {}
-impl<L: Allocate + Send> Law2 for L {}
 
 #[pymethods]
 impl PyMultirotorBatch {
