@@ -91,6 +91,8 @@ pub struct SequentialDesaturation {
     offset: [f64; 4],
     /// `upper − lower` of the vehicle.
     span: Column,
+    /// `1/span` (0 where the span is 0: that rotor is fixed at its bound).
+    inv_span: Column,
 }
 
 /// `B = A D` of a vehicle.
@@ -171,6 +173,7 @@ impl SequentialDesaturation {
             scale,
             mix: normalised(raw, &scale),
             offset: vehicle.wrench(vehicle.lower()),
+            inv_span: span.map(|d| if d > 0.0 { 1.0 / d } else { 0.0 }),
             span,
         }
     }
@@ -218,14 +221,16 @@ impl Px4<'_> {
             if d.abs() < FLT_EPSILON {
                 continue;
             }
-            for limit in [(a < lo).then_some(lo), (a > hi).then_some(hi)]
-                .into_iter()
-                .flatten()
-            {
-                let k = (limit - a) / d;
-                k_min = k_min.min(k);
-                k_max = k_max.max(k);
-            }
+            let limit = if a < lo {
+                lo
+            } else if a > hi {
+                hi
+            } else {
+                continue;
+            };
+            let k = (limit - a) / d;
+            k_min = k_min.min(k);
+            k_max = k_max.max(k);
         }
         k_min + k_max
     }
@@ -240,14 +245,17 @@ impl Px4<'_> {
 
     /// `desaturateActuators`: a full step, then half the remaining one.
     fn desaturate_within(&mut self, axis: usize, increase_only: bool, max: &Column) {
-        let vector = self.mix.get(axis).copied().unwrap_or([0.0; MAX_ROTORS]);
-        let gain = self.gain(&vector, max);
+        let mix = self.mix;
+        let Some(vector) = mix.get(axis) else {
+            return;
+        };
+        let gain = self.gain(vector, max);
         if increase_only && gain < 0.0 {
             return;
         }
-        self.add(gain, &vector);
-        let gain = 0.5 * self.gain(&vector, max);
-        self.add(gain, &vector);
+        self.add(gain, vector);
+        let gain = 0.5 * self.gain(vector, max);
+        self.add(gain, vector);
     }
 
     fn desaturate(&mut self, axis: usize, increase_only: bool) {
@@ -258,8 +266,10 @@ impl Px4<'_> {
     /// `mixYaw`: yaw added, desaturated against a maximum raised by the yaw margin, then
     /// thrust only reduced.
     fn mix_yaw(&mut self, yaw_sp: f64) {
-        let yaw = self.mix.get(YAW).copied().unwrap_or([0.0; MAX_ROTORS]);
-        self.add(yaw_sp, &yaw);
+        let mix = self.mix;
+        if let Some(yaw) = mix.get(YAW) {
+            self.add(yaw_sp, yaw);
+        }
         let mut raised = self.max;
         for (hi, lo) in raised.iter_mut().zip(&self.min) {
             *hi += (*hi - lo) * MINIMUM_YAW_MARGIN;
@@ -292,36 +302,31 @@ impl Law for SequentialDesaturation {
     ) -> Result<(), MultirotorError> {
         let n = self.vehicle.n();
         let base = self.vehicle.lower();
-        let to_px4 = |x: f64, j: usize| -> f64 {
-            let d = self.span.get(j).copied().unwrap_or(0.0);
-            let lo = base.get(j).copied().unwrap_or(0.0);
-            if d > 0.0 {
-                (x - lo) / d
-            } else {
-                0.0
-            }
-        };
         let mut px4 = Px4 {
             n,
             a: [0.0; MAX_ROTORS],
-            min: core::array::from_fn(|j| lower.get(j).map_or(0.0, |&x| to_px4(x, j))),
-            max: core::array::from_fn(|j| upper.get(j).map_or(0.0, |&x| to_px4(x, j))),
+            min: [0.0; MAX_ROTORS],
+            max: [0.0; MAX_ROTORS],
             mix: &self.mix,
         };
+        let limits = lower.iter().zip(upper).zip(base).zip(&self.inv_span);
+        for ((((&lo, &hi), &b), &inv), (min, max)) in
+            limits.zip(px4.min.iter_mut().zip(px4.max.iter_mut()))
+        {
+            *min = (lo - b) * inv;
+            *max = (hi - b) * inv;
+        }
         let [thrust_z, roll, pitch, yaw] = self.px4_setpoint(command);
-        // Trim 0: a = mix (c − 0).
-        for (j, a) in px4.a.iter_mut().enumerate().take(n) {
-            let m = |axis: usize| {
-                self.mix
-                    .get(axis)
-                    .and_then(|c| c.get(j))
-                    .copied()
-                    .unwrap_or(0.0)
-            };
-            *a = m(ROLL) * roll + m(PITCH) * pitch + m(FZ) * thrust_z;
-            if self.airmode == Airmode::RollPitchYaw {
-                *a += m(YAW) * yaw;
-            }
+        // Trim 0: a = mix (c − 0); yaw here only with yaw airmode.
+        let yaw_now = if self.airmode == Airmode::RollPitchYaw {
+            yaw
+        } else {
+            0.0
+        };
+        let [m_z, m_r, m_p, m_y] = &self.mix;
+        let columns = m_z.iter().zip(m_r).zip(m_p.iter().zip(m_y));
+        for (a, ((z, r), (p, y))) in px4.a.iter_mut().zip(columns).take(n) {
+            *a = r * roll + p * pitch + z * thrust_z + y * yaw_now;
         }
         match self.airmode {
             Airmode::Disabled => {
@@ -340,9 +345,8 @@ impl Law for SequentialDesaturation {
             }
         }
         // Back to u = lower + D a (the driver clips to the bounds, PX4's clipActuatorSetpoint).
-        for (j, x) in u.iter_mut().enumerate() {
-            let d = self.span.get(j).copied().unwrap_or(0.0);
-            *x = base.get(j).copied().unwrap_or(0.0) + d * px4.a.get(j).copied().unwrap_or(0.0);
+        for (((x, a), d), b) in u.iter_mut().zip(&px4.a).zip(&self.span).zip(base) {
+            *x = b + d * a;
         }
         Ok(())
     }
