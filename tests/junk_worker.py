@@ -829,6 +829,16 @@ def check_hexacopter(h, given: dict) -> None:
     array("allocation_matrix", h.allocation_matrix, (4, 6))
 
 
+def default_yaw_refused(h) -> str | None:
+    """Why the default yaw reserve (the paper's) leaves `h` no thrust range, if it does (the
+    core's test, in the same floating-point operations)."""
+    n = h.paper_yaw_reserve
+    margin = h.mu / h.kappa * n
+    if n >= h.yaw_torque_max or h.thrust_min + margin >= h.thrust_max - margin:
+        return f"the default yaw reserve {n!r} leaves {h!r} no thrust range"
+    return None
+
+
 def check_wca(w, h, yaw, mode) -> None:
     if not isinstance(w, alloc.WCA):
         raise Invalid(f"a {type(w).__name__}, not a WCA")
@@ -944,8 +954,9 @@ def hexa_allocator(h, method: str):
     if method == "CCA":
         a = expect(name, text, out, None)
     else:
+        why = None if kwargs else default_yaw_refused(h)
         a = expect(
-            name, text, out, None, check_wca, h, kwargs.get("yaw_reserve"), kwargs.get("mode")
+            name, text, out, why, check_wca, h, kwargs.get("yaw_reserve"), kwargs.get("mode")
         )
     if a is None and h != _hexa():
         return hexa_allocator(_hexa(), method)
@@ -1144,7 +1155,8 @@ def hexa_construct_body(params, wca_args, vehicles) -> None:
             m, why_m = reading(enum_param, kwargs.get("mode"), ("interpolated", "edge"))
             text = fmt("WCA", h, **kwargs)
             out = call("WCA", text, lambda: alloc.WCA(h, **kwargs))  # noqa: B023
-            w = expect("WCA", text, out, first_junk(why_y, why_m), check_wca, h, y, m)
+            why_d = default_yaw_refused(h) if y is None and why_y is None else None
+            w = expect("WCA", text, out, first_junk(why_y, why_m, why_d), check_wca, h, y, m)
             if w is not None:
                 exercise_hexa("WCA", w, h)
         text = fmt("CCA", h)
@@ -1345,7 +1357,9 @@ def reachable_body(vehicle, queries) -> None:
         t, why_t = reading(real_param, thrust)
         if why_t is None and math.isnan(t):
             why_t = "thrust is NaN"
-        _, why_y = reading(real_param, kwargs.get("yaw_reserve"), optional=True)
+        y, why_y = reading(real_param, kwargs.get("yaw_reserve"), optional=True)
+        if why_y is None and y is None and isinstance(h, alloc.Hexacopter):
+            why_y = default_yaw_refused(h)
         text = fmt("reachable", h, thrust, **kwargs)
         out = call("reachable", text, lambda: alloc.reachable(h, thrust, **kwargs))  # noqa: B023
         expect("reachable", text, out, first_junk(junk, why_t, why_y), check_reachable, t)
@@ -1455,6 +1469,9 @@ def tilt_settings_body(vehicle, thrust_set, facets, settings_) -> None:
         "time_limit": lambda x: real_param(x, optional=True),
     }
     whys = [bad_vehicle] + [reading(rules[k], x)[1] for k, x in kwargs.items() if k in rules]
+    # Facets apply to the polytope only: with the cone (the default) they are refused.
+    if kwargs.get("facets") is not None and kwargs.get("thrust_set") != "polytope":
+        whys.append(f"facets = {kwargs['facets']!r} without thrust_set='polytope'")
     for cls in (alloc.TiltAllocator, alloc.TiltRelaxed):
         name = cls.__name__
         text = fmt(name, v, **kwargs)

@@ -35,7 +35,7 @@ def test_every_public_name_has_a_docstring():
 def test_help_shows_signatures():
     # A class's signature reaches an abi3 extension's type only from CPython 3.10.
     if sys.version_info >= (3, 10):
-        assert "yaw_reserve=0.0" in str(alloc.WCA.__text_signature__)
+        assert "yaw_reserve=None" in str(alloc.WCA.__text_signature__)
     text = alloc.TiltAllocator.__doc__ or ""
     assert "Problem 2" in text
     assert alloc.WCA.allocate_batch.__text_signature__ == "($self, commands, out=None, fields=None)"

@@ -17,7 +17,13 @@ def compare(fast, slow, hexa):
     np.testing.assert_allclose(
         fast.achieved, slow["achieved"], rtol=1e-12, atol=1e-12 * hexa.thrust_max
     )
-    assert np.array_equal(fast.saturated, slow["saturated"])
+    for flag in ("thrust_limited", "torque_limited", "yaw_limited", "saturated"):
+        assert np.array_equal(getattr(fast, flag), slow[flag]), flag
+
+
+def test_reference_reach_and_tolerance(hexa, veh):
+    assert reference.LIMIT_TOLERANCE == alloc.LIMIT_TOLERANCE
+    np.testing.assert_allclose(reference.axis_reach(veh), hexa.axis_reach, rtol=1e-14)
 
 
 @pytest.mark.parametrize("yaw_reserve", [0.0, 0.1])

@@ -42,7 +42,7 @@ def assert_within_bounds(veh, omega, tilt, tol=1e-7):
 @pytest.mark.parametrize("thrust_set,facets", [("soc", None), ("polytope", 4), ("polytope", 16)])
 def test_producible_commands_are_solved_exactly(thrust_set, facets):
     U = inside_convex_set(PAPER, np.random.default_rng(1), 300, facets)
-    qp = alloc.TiltAllocator(PAPER, thrust_set=thrust_set, facets=facets or 8)
+    qp = alloc.TiltAllocator(PAPER, thrust_set=thrust_set, facets=facets)
     b = qp.allocate_batch(U)
     assert np.all(b.status == "solved")
     scale = np.abs(U).max(axis=1, keepdims=True)
@@ -93,7 +93,7 @@ def reference_optimum(u, polytope_facets=None):
 @pytest.mark.parametrize("facets", [None, 6])
 def test_optimum_matches_an_independent_solver(facets):
     U = inside_convex_set(PAPER, np.random.default_rng(2), 12, facets)
-    qp = alloc.TiltAllocator(PAPER, thrust_set="polytope" if facets else "soc", facets=facets or 8)
+    qp = alloc.TiltAllocator(PAPER, thrust_set="polytope" if facets else "soc", facets=facets)
     for u in U:
         r = qp.allocate(u)
         x = reference_optimum(u, facets)

@@ -98,7 +98,8 @@ struct Buffers {
     omega_sq: Vec<[f64; 6]>,
     achieved: Vec<[f64; 4]>,
     weights: Vec<[f64; 3]>,
-    saturated: Vec<bool>,
+    /// `thrust_limited`, `torque_limited`, `yaw_limited`, `saturated`.
+    flags: [Vec<bool>; 4],
 }
 
 impl Buffers {
@@ -108,17 +109,18 @@ impl Buffers {
             omega_sq: vec![[0.0; 6]; k],
             achieved: vec![[0.0; 4]; k],
             weights: vec![[0.0; 3]; k],
-            saturated: vec![false; k],
+            flags: std::array::from_fn(|_| vec![false; k]),
         }
     }
     fn out(&mut self) -> BatchOutput<'_> {
-        BatchOutput {
-            omega: Some(&mut self.omega),
-            omega_sq: Some(&mut self.omega_sq),
-            achieved: Some(&mut self.achieved),
-            weights: Some(&mut self.weights),
-            saturated: Some(&mut self.saturated),
-        }
+        let [t, q, y, s] = &mut self.flags;
+        BatchOutput::all(
+            &mut self.omega,
+            &mut self.omega_sq,
+            &mut self.achieved,
+            &mut self.weights,
+            [t, q, y, s],
+        )
     }
 }
 

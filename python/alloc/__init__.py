@@ -4,10 +4,10 @@ Planar hexacopters (Ducard & Hua, IEEE Access 2023):
 
 >>> import alloc
 >>> hexa = alloc.Hexacopter.ducard_hua_2023()
->>> wca = alloc.WCA(hexa, yaw_reserve=0.05)
+>>> wca = alloc.WCA(hexa)   # the paper's yaw reserve, hexa.paper_yaw_reserve
 >>> r = wca.allocate([30.0, 1.0, 0.5, 0.0])   # [T, L, M, N]
->>> r.omega.shape
-(6,)
+>>> r.omega.shape, r.saturated
+((6,), False)
 
 Vectoring-rotor multicopters (Nery, Bezerra & Santos):
 
@@ -21,6 +21,7 @@ Signs, orderings and units follow the project's conventions (SI throughout).
 
 from alloc._alloc import (
     CCA,
+    LIMIT_TOLERANCE,
     WCA,
     Allocation,
     AllocError,
@@ -43,6 +44,7 @@ from alloc._alloc import (
 
 __all__ = [
     "CCA",
+    "LIMIT_TOLERANCE",
     "WCA",
     "AllocError",
     "Allocation",

@@ -9,6 +9,7 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "CCA",
+    "LIMIT_TOLERANCE",
     "MAX_ROTORS",
     "WCA",
     "AllocError",
@@ -33,6 +34,8 @@ __all__ = [
 
 #: The most rotors a TiltRotorVehicle may have.
 MAX_ROTORS: int
+#: Relative tolerance of the hexacopter limit flags (times each axis's reach).
+LIMIT_TOLERANCE: float
 
 _Float = np.float64
 _ArrayLike = npt.ArrayLike
@@ -79,6 +82,12 @@ class Hexacopter:
     def yaw_torque_max(self) -> float:
         """Largest producible yaw torque, eq. (8), N·m."""
     @property
+    def paper_yaw_reserve(self) -> float:
+        """The WCA paper's yaw reserve `(κ/μ) 0.05 T_max`, N·m: WCA's default."""
+    @property
+    def axis_reach(self) -> npt.NDArray[_Float]:
+        """Largest `|T|, |L|, |M|, |N|` one axis at a time, shape (4,)."""
+    @property
     def allocation_matrix(self) -> npt.NDArray[_Float]:
         """`A`, shape (4, 6): `[T, L, M, N] = A Ω`."""
     def __eq__(self, value: object, /) -> bool: ...
@@ -102,8 +111,17 @@ class Allocation:
     def weights(self) -> npt.NDArray[_Float]:
         """The weights `[a, b, c]`, shape (3,)."""
     @property
+    def thrust_limited(self) -> bool:
+        """The thrust `T` was not delivered (beyond tolerance)."""
+    @property
+    def torque_limited(self) -> bool:
+        """The roll/pitch torque `(L, M)` was not delivered (beyond tolerance)."""
+    @property
+    def yaw_limited(self) -> bool:
+        """The yaw torque `N` was not delivered (beyond tolerance)."""
+    @property
     def saturated(self) -> bool:
-        """Whether the command was reduced to what the method can produce."""
+        """`thrust_limited or torque_limited or yaw_limited`."""
 
 @final
 class WcaPlan:
@@ -119,7 +137,16 @@ class WcaPlan:
     def reduced(self) -> bool:
         """Whether thrust clamping, torque scaling or yaw limiting acted."""
 
-_Field = Literal["omega", "omega_sq", "achieved", "weights", "saturated"]
+_Field = Literal[
+    "omega",
+    "omega_sq",
+    "achieved",
+    "weights",
+    "thrust_limited",
+    "torque_limited",
+    "yaw_limited",
+    "saturated",
+]
 
 @final
 class BatchAllocation:
@@ -138,6 +165,15 @@ class BatchAllocation:
     def weights(self) -> npt.NDArray[_Float] | None:
         """Shape (k, 3)."""
     @property
+    def thrust_limited(self) -> npt.NDArray[np.bool_] | None:
+        """Shape (k,)."""
+    @property
+    def torque_limited(self) -> npt.NDArray[np.bool_] | None:
+        """Shape (k,)."""
+    @property
+    def yaw_limited(self) -> npt.NDArray[np.bool_] | None:
+        """Shape (k,)."""
+    @property
     def saturated(self) -> npt.NDArray[np.bool_] | None:
         """Shape (k,)."""
     def __len__(self) -> int: ...
@@ -149,7 +185,7 @@ class WCA:
     def __new__(
         cls,
         vehicle: Hexacopter,
-        yaw_reserve: float | None = 0.0,
+        yaw_reserve: float | None = None,
         mode: Literal["interpolated", "edge"] | None = "interpolated",
     ) -> WCA: ...
     @property
@@ -205,9 +241,11 @@ class Reachable:
     @property
     def thrust(self) -> float: ...
     @property
-    def alpha(self) -> float: ...
+    def alpha(self) -> float:
+        """WCA hexagon size `α` (eq. 40): `|L̄|, |M̄|` within `max(2|M̄|, √3|L̄|+|M̄|) ≤ 3α/2`."""
     @property
-    def beta(self) -> float: ...
+    def beta(self) -> float:
+        """CCA hexagon size `β` (eqs. 24–26): `max(2|M̄|, √3|L̄|+|M̄|) ≤ β`."""
     @property
     def wca_l_max(self) -> float: ...
     @property
@@ -223,7 +261,7 @@ class Reachable:
     def cca_vertices(self) -> npt.NDArray[_Float]:
         """Shape (6, 2): `(L, M)` in N·m, counter-clockwise from +L."""
 
-def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = 0.0) -> Reachable:
+def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = None) -> Reachable:
     """Reachable sets of WCA and CCA at `thrust` (0 outside `[T̄_min, T̄_max]`)."""
 
 _ThrustSet = Literal["soc", "polytope"]
@@ -290,6 +328,9 @@ class TiltRotorVehicle:
     @property
     def effectiveness_matrix(self) -> npt.NDArray[_Float]:
         """`Γ`, shape (6, 2n): `[f; τ] = Γ x`, x = (f_y, f_z) per rotor in rotor axes."""
+    @property
+    def max_wrench(self) -> npt.NDArray[_Float]:
+        """`|Γ| T_max`, shape (6,): a bound on each wrench component, the flags' scale."""
     def __len__(self) -> int: ...
     def __eq__(self, value: object, /) -> bool: ...
     def __getnewargs__(self) -> tuple[list[Rotor]]: ...
@@ -313,12 +354,34 @@ class TiltAllocation:
     @property
     def status(self) -> _Status: ...
     @property
-    def cost(self) -> float: ...
+    def cost(self) -> float:
+        """The objective of the program that ran (differs per method)."""
+    @property
+    def wrench_error(self) -> float:
+        """`|W (Γx − u)|`, the same for every method."""
     @property
     def iterations(self) -> int: ...
     @property
     def violations(self) -> int:
         """Bounds the raw output violated before the final clip."""
+    @property
+    def thrust_limited(self) -> bool:
+        """The force `[fx, fy, fz]` was not delivered (beyond tolerance)."""
+    @property
+    def torque_limited(self) -> bool:
+        """The roll/pitch torque `[tx, ty]` was not delivered."""
+    @property
+    def yaw_limited(self) -> bool:
+        """The yaw torque `tz` was not delivered."""
+    @property
+    def saturated(self) -> bool:
+        """`thrust_limited or torque_limited or yaw_limited`."""
+    @property
+    def speed_bound(self) -> npt.NDArray[np.bool_]:
+        """Rotors on a speed bound, shape (n,)."""
+    @property
+    def tilt_bound(self) -> npt.NDArray[np.bool_]:
+        """Rotors on their tilt bound, shape (n,)."""
 
 @final
 class TiltBatchAllocation:
@@ -337,9 +400,25 @@ class TiltBatchAllocation:
     @property
     def cost(self) -> npt.NDArray[_Float]: ...
     @property
+    def wrench_error(self) -> npt.NDArray[_Float]: ...
+    @property
     def iterations(self) -> npt.NDArray[np.uint32]: ...
     @property
     def violations(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def thrust_limited(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def torque_limited(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def yaw_limited(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def saturated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def speed_bound(self) -> npt.NDArray[np.bool_]:
+        """Shape (k, n)."""
+    @property
+    def tilt_bound(self) -> npt.NDArray[np.bool_]:
+        """Shape (k, n)."""
     def __len__(self) -> int: ...
 
 @final
@@ -350,7 +429,7 @@ class TiltAllocator:
         cls,
         vehicle: TiltRotorVehicle,
         thrust_set: _ThrustSet | None = "soc",
-        facets: int | None = 8,
+        facets: int | None = None,
         *,
         rotor_weights: _ArrayLike | None = None,
         smoothing: float | None = 0.0,
@@ -365,9 +444,35 @@ class TiltAllocator:
     @property
     def thrust_set(self) -> _ThrustSet: ...
     @property
+    def facets(self) -> int | None: ...
+    @property
+    def rotor_weights(self) -> npt.NDArray[_Float]: ...
+    @property
+    def smoothing(self) -> float: ...
+    @property
+    def wrench_weights(self) -> npt.NDArray[_Float]: ...
+    @property
+    def regularization(self) -> float: ...
+    @property
+    def max_iter(self) -> int: ...
+    @property
+    def tolerance(self) -> float: ...
+    @property
+    def time_limit(self) -> float | None: ...
+    @property
+    def shortcut(self) -> bool: ...
+    @property
+    def refinement(self) -> bool: ...
+    @property
+    def limit_tolerance(self) -> float: ...
+    @property
     def vehicle(self) -> TiltRotorVehicle: ...
+    def reset(self) -> None:
+        """Forget the previous command."""
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
-    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def allocate_batch(
+        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
+    ) -> TiltBatchAllocation: ...
     def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
@@ -378,7 +483,7 @@ class TiltRelaxed:
         cls,
         vehicle: TiltRotorVehicle,
         thrust_set: _ThrustSet | None = "soc",
-        facets: int | None = 8,
+        facets: int | None = None,
         *,
         rotor_weights: _ArrayLike | None = None,
         smoothing: float | None = 0.0,
@@ -393,9 +498,35 @@ class TiltRelaxed:
     @property
     def thrust_set(self) -> _ThrustSet: ...
     @property
+    def facets(self) -> int | None: ...
+    @property
+    def rotor_weights(self) -> npt.NDArray[_Float]: ...
+    @property
+    def smoothing(self) -> float: ...
+    @property
+    def wrench_weights(self) -> npt.NDArray[_Float]: ...
+    @property
+    def regularization(self) -> float: ...
+    @property
+    def max_iter(self) -> int: ...
+    @property
+    def tolerance(self) -> float: ...
+    @property
+    def time_limit(self) -> float | None: ...
+    @property
+    def shortcut(self) -> bool: ...
+    @property
+    def refinement(self) -> bool: ...
+    @property
+    def limit_tolerance(self) -> float: ...
+    @property
     def vehicle(self) -> TiltRotorVehicle: ...
+    def reset(self) -> None:
+        """Forget the previous command."""
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
-    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def allocate_batch(
+        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
+    ) -> TiltBatchAllocation: ...
     def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
@@ -405,6 +536,14 @@ class TiltPseudoInverse:
     def __new__(cls, vehicle: TiltRotorVehicle) -> TiltPseudoInverse: ...
     @property
     def vehicle(self) -> TiltRotorVehicle: ...
+    @property
+    def wrench_weights(self) -> npt.NDArray[_Float]: ...
+    @property
+    def limit_tolerance(self) -> float: ...
+    def reset(self) -> None:
+        """Does nothing: the pseudo-inverse keeps no state."""
     def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
-    def allocate_batch(self, commands: _ArrayLike) -> TiltBatchAllocation: ...
+    def allocate_batch(
+        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
+    ) -> TiltBatchAllocation: ...
     def __getnewargs__(self) -> tuple[TiltRotorVehicle]: ...

@@ -17,6 +17,9 @@ import numpy as np
 import numpy.typing as npt
 
 SQRT3 = math.sqrt(3.0)
+#: The documented tolerance of the limit flags (`alloc.LIMIT_TOLERANCE`): an axis is limited
+#: when the delivered wrench misses the command by more than this times the axis's reach.
+LIMIT_TOLERANCE = 1e-9
 Array = npt.NDArray[np.float64]
 
 
@@ -50,6 +53,9 @@ class Result(NamedTuple):
     omega_sq: Array
     achieved: Array
     weights: Array
+    thrust_limited: bool
+    torque_limited: bool
+    yaw_limited: bool
     saturated: bool
 
 
@@ -81,21 +87,38 @@ def weighted_inverse(veh: Vehicle, a: float, b: float, c: float) -> Array:
     ) / (6 * mu * l)
 
 
-def _result(veh: Vehicle, omega_sq: Array, weights: Array, saturated: bool) -> Result:
+def axis_reach(veh: Vehicle) -> Array:
+    """The largest `|T|, |L|, |M|, |N|` over the box `ω_min² ≤ Ω_i ≤ ω_max²`, axis by axis."""
+    a = allocation_matrix(veh)
+    lo, hi = a * veh.omega_min**2, a * veh.omega_max**2
+    return np.maximum(np.maximum(lo, hi).sum(axis=1), -np.minimum(lo, hi).sum(axis=1))
+
+
+def _result(
+    veh: Vehicle, omega_sq: Array, weights: Array, requested: Array, delivered: Array | None
+) -> Result:
+    """`delivered`: the wrench the flags compare with `requested` (None: the achieved one)."""
+    achieved = allocation_matrix(veh) @ omega_sq
+    miss = np.abs(requested - (achieved if delivered is None else delivered))
+    t, l, m, n = miss > LIMIT_TOLERANCE * axis_reach(veh)
     return Result(
         omega=np.sqrt(omega_sq),
         omega_sq=omega_sq,
-        achieved=allocation_matrix(veh) @ omega_sq,
+        achieved=achieved,
         weights=weights,
-        saturated=saturated,
+        thrust_limited=bool(t),
+        torque_limited=bool(l or m),
+        yaw_limited=bool(n),
+        saturated=bool(t or l or m or n),
     )
 
 
 def cca(veh: Vehicle, v: npt.ArrayLike) -> Result:
     """Classical allocation: eq. (10), then each speed truncated to its limits (III-G)."""
-    omega_sq = weighted_inverse(veh, 1 / 3, 1 / 3, 1 / 3) @ np.asarray(v, dtype=float)
+    v = np.asarray(v, dtype=float)
+    omega_sq = weighted_inverse(veh, 1 / 3, 1 / 3, 1 / 3) @ v
     clipped = np.clip(omega_sq, veh.omega_min**2, veh.omega_max**2)
-    return _result(veh, clipped, np.full(3, 1 / 3), bool(np.any(clipped != omega_sq)))
+    return _result(veh, clipped, np.full(3, 1 / 3), v, None)
 
 
 def edge_weights(L: float, M: float, e: float, E: float) -> Array:
@@ -214,8 +237,8 @@ def wca(
     omega_sq = weighted_inverse(veh, *weights) @ command
     # Eq. (20) keeps Ω within bounds; the clip removes rounding only.
     omega_sq = np.clip(omega_sq, veh.omega_min**2, veh.omega_max**2)
-    saturated = not inside_wca or T_out != T or N_out != N
-    return _result(veh, omega_sq, weights, saturated)
+    # The flags compare the command WCA produces (A Ω equals it to rounding).
+    return _result(veh, omega_sq, weights, np.array([T, L, M, N]), command)
 
 
 def batch(allocate, veh: Vehicle, V: npt.ArrayLike, **kwargs: object) -> dict[str, Array]:

@@ -14,13 +14,19 @@ use crate::errors::{guarded, Error, Result};
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
 /// The outputs of a batch, in order, with their columns (0: one value per row).
-const FIELDS: [(&str, usize); 5] = [
+const FIELDS: [(&str, usize); OUTPUTS] = [
     ("omega", 6),
     ("omega_sq", 6),
     ("achieved", 4),
     ("weights", 3),
+    ("thrust_limited", 0),
+    ("torque_limited", 0),
+    ("yaw_limited", 0),
     ("saturated", 0),
 ];
+/// Number of outputs; the first `FLOATS` are float64, the others bool.
+const OUTPUTS: usize = 8;
+const FLOATS: usize = 4;
 /// Rows per stretch run without the GIL; signals are checked between stretches
 /// (about 5 ms of work each on one core).
 const CHUNK_ROWS: usize = 1 << 18;
@@ -30,9 +36,9 @@ const PARALLEL_ROWS: usize = 1 << 14;
 const PARALLEL_PIECE: usize = 1 << 13;
 
 /// A batch of allocations, one row per command: omega (k, 6), omega_sq (k, 6), achieved
-/// (k, 4), weights (k, 3) as float64 and saturated (k,) as bool, with the meanings of
-/// Allocation; an output not asked for (`fields=`) is None. Pass it back as `out=` to
-/// reuse its arrays. Picklable.
+/// (k, 4), weights (k, 3) as float64 and thrust_limited, torque_limited, yaw_limited,
+/// saturated (k,) as bool, with the meanings of Allocation; an output not asked for
+/// (`fields=`) is None. Pass it back as `out=` to reuse its arrays. Picklable.
 #[pyclass(frozen, name = "BatchAllocation", module = "alloc._alloc")]
 pub(crate) struct PyBatchAllocation {
     /// Rotor speeds ω, rad/s, shape (k, 6), or None.
@@ -47,25 +53,37 @@ pub(crate) struct PyBatchAllocation {
     /// The weights [a, b, c], shape (k, 3), or None.
     #[pyo3(get)]
     weights: Option<Py<PyAny>>,
-    /// Whether each command was reduced, shape (k,), or None.
+    /// Whether each command's thrust was not delivered, shape (k,), or None.
+    #[pyo3(get)]
+    thrust_limited: Option<Py<PyAny>>,
+    /// Whether each command's roll/pitch torque was not delivered, shape (k,), or None.
+    #[pyo3(get)]
+    torque_limited: Option<Py<PyAny>>,
+    /// Whether each command's yaw torque was not delivered, shape (k,), or None.
+    #[pyo3(get)]
+    yaw_limited: Option<Py<PyAny>>,
+    /// The union of the three flags, shape (k,), or None.
     #[pyo3(get)]
     saturated: Option<Py<PyAny>>,
     rows: usize,
 }
 
 impl PyBatchAllocation {
-    fn arrays(&self) -> [&Option<Py<PyAny>>; 5] {
+    fn arrays(&self) -> [&Option<Py<PyAny>>; OUTPUTS] {
         [
             &self.omega,
             &self.omega_sq,
             &self.achieved,
             &self.weights,
+            &self.thrust_limited,
+            &self.torque_limited,
+            &self.yaw_limited,
             &self.saturated,
         ]
     }
 
     /// Which outputs this result holds, in [`FIELDS`] order.
-    fn held(&self) -> [bool; 5] {
+    fn held(&self) -> [bool; OUTPUTS] {
         self.arrays().map(Option::is_some)
     }
 }
@@ -99,7 +117,8 @@ struct Outputs<'py> {
     omega_sq: Option<Bound<'py, PyArrayDyn<f64>>>,
     achieved: Option<Bound<'py, PyArrayDyn<f64>>>,
     weights: Option<Bound<'py, PyArrayDyn<f64>>>,
-    saturated: Option<Bound<'py, PyArrayDyn<bool>>>,
+    /// `thrust_limited`, `torque_limited`, `yaw_limited`, `saturated`.
+    flags: [Option<Bound<'py, PyArrayDyn<bool>>>; 4],
 }
 
 fn shape(rows: usize, columns: usize) -> Vec<usize> {
@@ -133,26 +152,36 @@ fn checked<'py, T: Element>(
 }
 
 impl<'py> Outputs<'py> {
-    fn fresh(py: Python<'py>, wanted: [bool; 5], rows: usize) -> Result<Self> {
-        let [o, osq, ach, w, sat] = wanted;
+    fn fresh(py: Python<'py>, wanted: [bool; OUTPUTS], rows: usize) -> Result<Self> {
+        let [o, osq, ach, w, t, q, y, sat] = wanted;
         Ok(Self {
             omega: fresh(py, o, rows, 6)?,
             omega_sq: fresh(py, osq, rows, 6)?,
             achieved: fresh(py, ach, rows, 4)?,
             weights: fresh(py, w, rows, 3)?,
-            saturated: fresh(py, sat, rows, 0)?,
+            flags: [
+                fresh(py, t, rows, 0)?,
+                fresh(py, q, rows, 0)?,
+                fresh(py, y, rows, 0)?,
+                fresh(py, sat, rows, 0)?,
+            ],
         })
     }
 
     /// The arrays of `b`, re-checked: Python may have re-typed, resized or locked them.
     fn of(py: Python<'py>, b: &PyBatchAllocation, rows: usize) -> Result<Self> {
-        let [o, osq, ach, w, sat] = FIELDS;
+        let [o, osq, ach, w, t, q, y, sat] = FIELDS;
         Ok(Self {
             omega: checked(py, &b.omega, o, "float64", rows)?,
             omega_sq: checked(py, &b.omega_sq, osq, "float64", rows)?,
             achieved: checked(py, &b.achieved, ach, "float64", rows)?,
             weights: checked(py, &b.weights, w, "float64", rows)?,
-            saturated: checked(py, &b.saturated, sat, "bool", rows)?,
+            flags: [
+                checked(py, &b.thrust_limited, t, "bool", rows)?,
+                checked(py, &b.torque_limited, q, "bool", rows)?,
+                checked(py, &b.yaw_limited, y, "bool", rows)?,
+                checked(py, &b.saturated, sat, "bool", rows)?,
+            ],
         })
     }
 
@@ -160,12 +189,17 @@ impl<'py> Outputs<'py> {
         fn keep<T: Element>(a: &Option<Bound<'_, PyArrayDyn<T>>>) -> Option<Py<PyAny>> {
             a.as_ref().map(|a| a.clone().into_any().unbind())
         }
+        let [thrust_limited, torque_limited, yaw_limited, saturated] =
+            self.flags.each_ref().map(keep);
         PyBatchAllocation {
             omega: keep(&self.omega),
             omega_sq: keep(&self.omega_sq),
             achieved: keep(&self.achieved),
             weights: keep(&self.weights),
-            saturated: keep(&self.saturated),
+            thrust_limited,
+            torque_limited,
+            yaw_limited,
+            saturated,
             rows,
         }
     }
@@ -176,9 +210,9 @@ impl<'py> Outputs<'py> {
             self.omega_sq.as_ref().map(byte_range),
             self.achieved.as_ref().map(byte_range),
             self.weights.as_ref().map(byte_range),
-            self.saturated.as_ref().map(byte_range),
         ]
         .into_iter()
+        .chain(self.flags.iter().map(|f| f.as_ref().map(byte_range)))
         .flatten()
         .collect()
     }
@@ -189,13 +223,13 @@ impl<'py> Outputs<'py> {
 #[pyfunction]
 fn _batch_allocation(
     py: Python<'_>,
-    arrays: [Option<Py<PyAny>>; 5],
+    arrays: [Option<Py<PyAny>>; OUTPUTS],
     rows: usize,
 ) -> Result<PyBatchAllocation> {
-    for (array, (field, columns)) in arrays.iter().zip(FIELDS) {
+    for (k, (array, (field, columns))) in arrays.iter().zip(FIELDS).enumerate() {
         if let Some(array) = array {
             let expected = shape(rows, columns);
-            let fits = if field == "saturated" {
+            let fits = if k >= FLOATS {
                 array
                     .bind(py)
                     .cast::<PyArrayDyn<bool>>()
@@ -216,19 +250,23 @@ fn _batch_allocation(
     if arrays.iter().all(Option::is_none) {
         return Err(Error::input("a pickled BatchAllocation holds no array"));
     }
-    let [omega, omega_sq, achieved, weights, saturated] = arrays;
+    let [omega, omega_sq, achieved, weights, thrust_limited, torque_limited, yaw_limited, saturated] =
+        arrays;
     Ok(PyBatchAllocation {
         omega,
         omega_sq,
         achieved,
         weights,
+        thrust_limited,
+        torque_limited,
+        yaw_limited,
         saturated,
         rows,
     })
 }
 
 /// The names of the outputs `held` marks.
-fn field_names(held: [bool; 5]) -> Vec<&'static str> {
+fn field_names(held: [bool; OUTPUTS]) -> Vec<&'static str> {
     FIELDS
         .iter()
         .zip(held)
@@ -238,12 +276,12 @@ fn field_names(held: [bool; 5]) -> Vec<&'static str> {
 }
 
 /// Which outputs `fields` asks for: None for all, else a sequence of their names.
-fn wanted_fields(fields: Option<&Bound<'_, PyAny>>) -> Result<[bool; 5]> {
+fn wanted_fields(fields: Option<&Bound<'_, PyAny>>) -> Result<[bool; OUTPUTS]> {
     let Some(fields) = fields.filter(|f| !f.is_none()) else {
-        return Ok([true; 5]);
+        return Ok([true; OUTPUTS]);
     };
-    let names: [&'static str; 5] = FIELDS.map(|(name, _)| name);
-    let mut wanted = [false; 5];
+    let names: [&'static str; OUTPUTS] = FIELDS.map(|(name, _)| name);
+    let mut wanted = [false; OUTPUTS];
     let items = fields
         .try_iter()
         .ok()
@@ -260,7 +298,7 @@ fn wanted_fields(fields: Option<&Bound<'_, PyAny>>) -> Result<[bool; 5]> {
             *slot |= candidate == name;
         }
     }
-    if wanted == [false; 5] {
+    if wanted == [false; OUTPUTS] {
         return Err(Error::parameter(format!(
             "fields must name at least one of {names:?}"
         )));
@@ -287,6 +325,19 @@ fn rows_of<'a, T: Element, const N: usize>(
     view.as_mut()
         .map(|v| Ok(v.as_slice_mut().map_err(PyErr::from)?.as_chunks_mut().0))
         .transpose()
+}
+
+/// The bool outputs' slices.
+fn flag_slices<'a>(
+    views: &'a mut [Option<PyReadwriteArrayDyn<'_, bool>>; 4],
+) -> Result<[Option<&'a mut [bool]>; 4]> {
+    let [t, q, y, s] = views;
+    let slice = |v: &'a mut Option<PyReadwriteArrayDyn<'_, bool>>| {
+        v.as_mut()
+            .map(|s| s.as_slice_mut().map_err(PyErr::from))
+            .transpose()
+    };
+    Ok([slice(t)?, slice(q)?, slice(y)?, slice(s)?])
 }
 
 /// Allocates every row of `commands` into a fresh `BatchAllocation` holding the outputs
@@ -354,16 +405,24 @@ pub(crate) fn allocate_batch(
         let mut omega_sq = borrow(&outputs.omega_sq, "omega_sq")?;
         let mut achieved = borrow(&outputs.achieved, "achieved")?;
         let mut weights = borrow(&outputs.weights, "weights")?;
-        let mut saturated = borrow(&outputs.saturated, "saturated")?;
+        let [t, q, y, sat] = &outputs.flags;
+        let [_, _, _, _, t_name, q_name, y_name, sat_name] = FIELDS.map(|(name, _)| name);
+        let mut flags = [
+            borrow(t, t_name)?,
+            borrow(q, q_name)?,
+            borrow(y, y_name)?,
+            borrow(sat, sat_name)?,
+        ];
+        let [thrust_limited, torque_limited, yaw_limited, saturated] = flag_slices(&mut flags)?;
         let out = BatchOutput {
             omega: rows_of::<_, 6>(&mut omega)?,
             omega_sq: rows_of::<_, 6>(&mut omega_sq)?,
             achieved: rows_of::<_, 4>(&mut achieved)?,
             weights: rows_of::<_, 3>(&mut weights)?,
-            saturated: saturated
-                .as_mut()
-                .map(|s| s.as_slice_mut().map_err(PyErr::from))
-                .transpose()?,
+            thrust_limited,
+            torque_limited,
+            yaw_limited,
+            saturated,
         };
         run_in_stretches(py, allocator, cmds, out)?;
         Ok(target)

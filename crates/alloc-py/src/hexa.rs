@@ -3,11 +3,13 @@
 use numpy::{PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use wca_core::{Allocation, Allocator, Cca, Hexacopter, Reachable, Wca, WcaMode, WcaPlan};
+use wca_core::{
+    AllocError, Allocation, Allocator, Cca, Hexacopter, Reachable, Wca, WcaMode, WcaPlan,
+};
 
 use crate::args::{choice, command, instance, real, real_or};
 use crate::batch::{allocate_batch, PyBatchAllocation};
-use crate::errors::{guarded, Result};
+use crate::errors::{guarded, Error, Result};
 use crate::values::hash_floats;
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
@@ -95,6 +97,21 @@ impl PyHexacopter {
     fn yaw_torque_max(&self) -> f64 {
         self.0.yaw_torque_max()
     }
+    /// The WCA paper's yaw reserve as this project reads it, N·m: γ = 5 % "of the total
+    /// thrust" (Section VII-A2) read as the thrust margin T_N = γ T_max, so
+    /// N_max = (κ/μ) γ T_max (0.0552 N·m on Table 1). The default yaw_reserve of WCA,
+    /// reachable and the simulator.
+    #[getter]
+    fn paper_yaw_reserve(&self) -> f64 {
+        self.0.paper_yaw_reserve()
+    }
+    /// The largest magnitude of each axis [T, L, M, N] the rotors produce, one axis at a
+    /// time: [T_max, √3 μ l Δ, 2 μ l Δ, 3 κ Δ], Δ = ω_max² − ω_min², shape (4,). The scale
+    /// of the limit flags' tolerance (LIMIT_TOLERANCE times it, per axis).
+    #[getter]
+    fn axis_reach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.0.axis_reach().to_pyarray(py)
+    }
     /// The allocation matrix A, shape (4, 6): [T, L, M, N] = A Ω, Ω = ω² (eq. 6).
     #[getter]
     fn allocation_matrix<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -143,8 +160,14 @@ impl PyHexacopter {
 ///
 /// omega: rotor speeds ω, rad/s, within [omega_min, omega_max]; omega_sq: Ω = ω²;
 /// achieved: the wrench [T, L, M, N] = A Ω these speeds produce; weights: [a, b, c] of
-/// eq. (18) (1/3 each for CCA); saturated: the command could not be produced as asked
-/// (WCA: thrust clamped, torque scaled or yaw limited; CCA: a rotor speed clipped).
+/// eq. (18) (1/3 each for CCA).
+///
+/// Which limit acted: thrust_limited (T), torque_limited (L or M), yaw_limited (N): the
+/// wrench delivered misses the command on that axis by more than LIMIT_TOLERANCE (1e-9)
+/// times the axis's reach (Hexacopter.axis_reach), so rounding never counts. WCA delivers its
+/// planned command (thrust clamped to [T̄_min, T̄_max], torque scaled onto its hexagon, |N|
+/// limited to N_max), CCA the achieved A Ω after clipping the rotor speeds.
+/// saturated = thrust_limited or torque_limited or yaw_limited.
 #[pyclass(frozen, name = "Allocation", module = "alloc._alloc")]
 pub(crate) struct PyAllocation(Allocation);
 
@@ -170,7 +193,22 @@ impl PyAllocation {
     fn weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.weights.to_pyarray(py)
     }
-    /// Whether the command was reduced (see the class docstring).
+    /// The thrust T was not delivered (see the class docstring).
+    #[getter]
+    fn thrust_limited(&self) -> bool {
+        self.0.thrust_limited
+    }
+    /// The roll/pitch torque (L, M) was not delivered (see the class docstring).
+    #[getter]
+    fn torque_limited(&self) -> bool {
+        self.0.torque_limited
+    }
+    /// The yaw torque N was not delivered (see the class docstring).
+    #[getter]
+    fn yaw_limited(&self) -> bool {
+        self.0.yaw_limited
+    }
+    /// thrust_limited or torque_limited or yaw_limited.
     #[getter]
     fn saturated(&self) -> bool {
         self.0.saturated
@@ -181,17 +219,22 @@ impl PyAllocation {
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = &self.0;
         let rebuild = crate::values::unpickler(py, "_allocation")?;
-        let state = (r.omega, r.omega_sq, r.achieved, r.weights, r.saturated);
+        let flags = [r.thrust_limited, r.torque_limited, r.yaw_limited];
+        let state = (r.omega, r.omega_sq, r.achieved, r.weights, flags);
         Ok((rebuild, state.into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         let r = &self.0;
         format!(
-            "Allocation(omega={:?}, achieved={:?}, weights={:?}, saturated={})",
+            "Allocation(omega={:?}, achieved={:?}, weights={:?}, thrust_limited={}, \
+             torque_limited={}, yaw_limited={}, saturated={})",
             r.omega,
             r.achieved,
             r.weights,
-            if r.saturated { "True" } else { "False" }
+            py_bool(r.thrust_limited),
+            py_bool(r.torque_limited),
+            py_bool(r.yaw_limited),
+            py_bool(r.saturated)
         )
     }
 }
@@ -212,7 +255,8 @@ impl PyWcaPlan {
     fn command<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.0.command.to_pyarray(py)
     }
-    /// Whether thrust clamping, torque scaling or yaw limiting changed the command.
+    /// Whether thrust clamping, torque scaling or yaw limiting changed the command (by more
+    /// than the limit flags' tolerance): the `saturated` of the Allocation.
     #[getter]
     fn reduced(&self) -> bool {
         self.0.reduced
@@ -223,26 +267,39 @@ impl PyWcaPlan {
             "WcaPlan(weights={:?}, command={:?}, reduced={})",
             p.weights,
             p.command,
-            if p.reduced { "True" } else { "False" }
+            py_bool(p.reduced)
         )
     }
 }
 
-/// Unpickles an `Allocation`.
+fn py_bool(b: bool) -> &'static str {
+    if b {
+        "True"
+    } else {
+        "False"
+    }
+}
+
+/// Unpickles an `Allocation`; `flags` are `[thrust_limited, torque_limited, yaw_limited]`
+/// (`saturated` is their union).
 #[pyfunction]
 fn _allocation(
     omega: [f64; 6],
     omega_sq: [f64; 6],
     achieved: [f64; 4],
     weights: [f64; 3],
-    saturated: bool,
+    flags: [bool; 3],
 ) -> PyAllocation {
+    let [thrust_limited, torque_limited, yaw_limited] = flags;
     PyAllocation(Allocation {
         omega,
         omega_sq,
         achieved,
         weights,
-        saturated,
+        thrust_limited,
+        torque_limited,
+        yaw_limited,
+        saturated: thrust_limited || torque_limited || yaw_limited,
     })
 }
 
@@ -267,14 +324,22 @@ fn parse_mode(mode: Option<&Bound<'_, PyAny>>) -> Result<WcaMode> {
 ///
 /// vehicle: a Hexacopter. yaw_reserve: N_max, N·m, the yaw torque kept producible
 /// (Section VI; the thrust range shrinks by T_N = (μ/κ) N_max at each end and |N| is limited
-/// to N_max); 0 (the default) discards every yaw command. mode: "interpolated" (Approach 2
-/// of Section V-E2: 1/3 inside the CCA hexagon, eq. (48) beyond) or "edge" (Approach 1).
+/// to N_max). Default (None): the paper's reserve, vehicle.paper_yaw_reserve (γ = 5 % of
+/// T_max as thrust margin: 0.0552 N·m on Table 1, so yaw stays controllable); 0.0 is an
+/// explicit choice that gives the widest thrust and torque range and no yaw at all (every
+/// N is discarded, yaw_limited). mode: "interpolated" (the default: Approach 2 of Section
+/// V-E2, 1/3 inside the CCA hexagon, eq. (48) beyond) or "edge" (Approach 1).
 /// Immutable: one WCA may be shared between threads and called concurrently. Picklable.
 ///
-/// >>> wca = WCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
+/// >>> wca = WCA(Hexacopter.ducard_hua_2023())
+/// >>> round(wca.yaw_reserve, 4)
+/// 0.0552
 /// >>> r = wca.allocate([30.0, 1.0, 0.5, 0.02])
 /// >>> bool(r.saturated), r.achieved.round(6).tolist()
 /// (False, [30.0, 1.0, 0.5, 0.02])
+/// >>> r = wca.allocate([30.0, 0.0, 0.0, 1.0])
+/// >>> bool(r.thrust_limited), bool(r.torque_limited), bool(r.yaw_limited)
+/// (False, False, True)
 #[pyclass(frozen, name = "WCA", module = "alloc._alloc")]
 pub(crate) struct PyWca(Wca);
 
@@ -282,19 +347,18 @@ pub(crate) struct PyWca(Wca);
 impl PyWca {
     #[new]
     #[pyo3(signature = (vehicle, yaw_reserve = None, mode = None),
-           text_signature = "(vehicle, yaw_reserve=0.0, mode='interpolated')")]
+           text_signature = "(vehicle, yaw_reserve=None, mode='interpolated')")]
     fn new(
         vehicle: &Bound<'_, PyAny>,
         yaw_reserve: Option<&Bound<'_, PyAny>>,
         mode: Option<&Bound<'_, PyAny>>,
     ) -> Result<Self> {
         let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
-        let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
-        Ok(Self(Wca::new(
-            hexa.get().0,
-            yaw_reserve,
-            parse_mode(mode)?,
-        )?))
+        let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa.get().0)?;
+        let mode = parse_mode(mode)?;
+        Wca::new(hexa.get().0, yaw_reserve, mode)
+            .map(Self)
+            .map_err(|e| explain_default(e, default))
     }
 
     /// The Hexacopter allocated for.
@@ -337,7 +401,7 @@ impl PyWca {
 
     /// Allocates one command [T, L, M, N] (N, N·m): an Allocation. A command beyond reach is
     /// not an error: thrust is clamped, the torque scaled along its direction onto the WCA
-    /// hexagon and the yaw limited, and `saturated` says so.
+    /// hexagon and the yaw limited, and thrust_limited, torque_limited, yaw_limited say which.
     fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
         allocate_one(&self.0, command)
     }
@@ -397,8 +461,9 @@ impl PyCca {
     fn vehicle(&self) -> PyHexacopter {
         PyHexacopter(*self.0.vehicle())
     }
-    /// Allocates one command [T, L, M, N]: an Allocation; `saturated` when a rotor speed was
-    /// clipped.
+    /// Allocates one command [T, L, M, N]: an Allocation. A command beyond reach is not an
+    /// error: the rotor speeds are clipped, and the limit flags say which axes of the
+    /// achieved wrench then miss the command.
     fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
         allocate_one(&self.0, command)
     }
@@ -442,14 +507,17 @@ impl PyReachable {
     fn thrust(&self) -> f64 {
         self.0.thrust
     }
-    /// α = min(1 − 3e, E − e, 3E − 1), eq. (40): the size of the WCA hexagon in normalised
-    /// torque (its top edge is M̄ = 3α/4); 0 outside [T̄_min, T̄_max].
+    /// The size of the WCA hexagon, dimensionless: α = min(1 − 3e, E − e, 3E − 1) of eq. (40),
+    /// e = T̄_min/(3T), E = T̄_max/(3T). In normalised torque (L̄, M̄) = (L, M)/(T l) the WCA
+    /// set is max(2|M̄|, √3|L̄| + |M̄|) ≤ 3α/2, so wca_l_max = (√3/2) α T l and
+    /// wca_m_max = (3/4) α T l. 0 outside [T̄_min, T̄_max].
     #[getter]
     fn alpha(&self) -> f64 {
         self.0.alpha
     }
-    /// β = min(1 − 3e, 3E − 1), eqs. (24)–(26): the size of the CCA hexagon (2|M̄| ≤ β);
-    /// 0 outside [T̄_min, T̄_max].
+    /// The size of the CCA hexagon, dimensionless: β = min(1 − 3e, 3E − 1) of eqs. (24)–(26)
+    /// (our name; e, E as for alpha). The CCA set is max(2|M̄|, √3|L̄| + |M̄|) ≤ β, so
+    /// cca_l_max = β T l/√3 and cca_m_max = β T l/2. 0 outside [T̄_min, T̄_max].
     #[getter]
     fn beta(&self) -> f64 {
         self.0.beta
@@ -533,7 +601,8 @@ fn _reachable(
 }
 
 /// The WCA- and CCA-reachable (L, M) sets of `vehicle` at `thrust` (N), keeping
-/// `yaw_reserve` (N_max, N·m, as for WCA; default 0) producible: a Reachable. A thrust outside
+/// `yaw_reserve` (N_max, N·m, as for WCA; default None: vehicle.paper_yaw_reserve, WCA's
+/// default; 0.0 for the sets without any yaw) producible: a Reachable. A thrust outside
 /// [T̄_min, T̄_max] reaches no torque (every size 0).
 ///
 /// >>> r = reachable(Hexacopter.ducard_hua_2023(), 30.0)
@@ -541,20 +610,38 @@ fn _reachable(
 /// True
 #[pyfunction]
 #[pyo3(signature = (vehicle, thrust, yaw_reserve = None),
-       text_signature = "(vehicle, thrust, yaw_reserve=0.0)")]
+       text_signature = "(vehicle, thrust, yaw_reserve=None)")]
 fn reachable(
     vehicle: &Bound<'_, PyAny>,
     thrust: &Bound<'_, PyAny>,
     yaw_reserve: Option<&Bound<'_, PyAny>>,
 ) -> Result<PyReachable> {
     let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
-    let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
+    let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa.get().0)?;
     let thrust = real(thrust, "thrust")?;
-    Ok(PyReachable(wca_core::reachable(
-        &hexa.get().0,
-        thrust,
-        yaw_reserve,
-    )?))
+    wca_core::reachable(&hexa.get().0, thrust, yaw_reserve)
+        .map(PyReachable)
+        .map_err(|e| explain_default(e, default))
+}
+
+/// `yaw_reserve`, or the paper's when not given (then `true`).
+fn yaw_reserve_arg(ob: Option<&Bound<'_, PyAny>>, hexa: &Hexacopter) -> Result<(f64, bool)> {
+    let default = ob.is_none_or(|o| o.is_none());
+    Ok((
+        real_or(ob, "yaw_reserve", hexa.paper_yaw_reserve())?,
+        default,
+    ))
+}
+
+/// A reserve too large for the vehicle, when it is the default: says so, and what to pass.
+fn explain_default(e: AllocError, default: bool) -> Error {
+    match e {
+        AllocError::YawReserveTooLarge { .. } if default => Error::parameter(format!(
+            "the default yaw_reserve, the paper's (vehicle.paper_yaw_reserve): {e}; pass \
+             yaw_reserve explicitly (0.0 for none)"
+        )),
+        e => e.into(),
+    }
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -565,6 +652,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWcaPlan>()?;
     m.add_class::<PyReachable>()?;
     m.add_function(wrap_pyfunction!(reachable, m)?)?;
+    m.add("LIMIT_TOLERANCE", wca_core::LIMIT_TOLERANCE)?;
     m.add_function(wrap_pyfunction!(_allocation, m)?)?;
     m.add_function(wrap_pyfunction!(_reachable, m)?)?;
     crate::batch::register(m)?;

@@ -237,6 +237,12 @@ impl PyTiltRotorVehicle {
         })
         .into_pyarray(py)
     }
+    /// |Γ| T_max, shape (6,): per wrench component, a bound on what any thrusts within the
+    /// rotors' limits produce; the scale of the tilt allocators' limit flags.
+    #[getter]
+    fn max_wrench<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        numpy::PyArray1::from_slice(py, self.0.max_wrench())
+    }
     fn __len__(&self) -> usize {
         self.0.len()
     }

@@ -8,8 +8,8 @@
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use tilt_qp::{
@@ -18,7 +18,8 @@ use tilt_qp::{
 };
 
 use crate::args::{
-    choice, command, commands, flag, instance, integer, real, real_or, real_vector, vector,
+    any_overlap, byte_range, choice, command, commands, describe, flag, instance, integer,
+    out_array, real, real_or, real_vector, vector,
 };
 use crate::buffers::vec_with_capacity;
 use crate::errors::{guarded, Error, Result};
@@ -41,10 +42,24 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// achieved: the wrench Γ x they produce, [fx, fy, fz, tx, ty, tz]; status: "solved",
 /// "saturated" (not producible: the closest wrench in the fallback's weighted sense, or by
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
-/// previous command is kept); cost: the objective of the program that ran, at the returned
-/// thrusts (0 for the pseudo-inverse; ±inf where that value is beyond the float range, for
-/// wrenches near 1.8e308; never NaN); iterations: interior-point iterations; violations:
-/// speed/tilt bounds the raw output violated before the final clip.
+/// previous command is kept); iterations: interior-point iterations; violations: speed/tilt
+/// bounds the raw output violated before the final clip.
+///
+/// wrench_error: |W (Γx − u)|, the 2-norm of the weighted residual at the returned thrusts,
+/// W the allocator's wrench_weights: the one measure comparable across methods.
+/// cost: the objective of the program that ran, at the returned thrusts, so NOT comparable
+/// across methods: TiltAllocator when Problem 2 (or its closed-form shortcut) gave the
+/// command: Σ w_i |f_i|² + λ|x − x_prev|² − λ|x_prev|² (≥ 0 without smoothing); TiltAllocator
+/// when its fallback ran, and TiltRelaxed: |W(Γx − u)|² + ρ Σ w_i |f_i|² + λ|x − x_prev|² less
+/// the constants |W u|² + λ|x_prev|² (so often negative); TiltPseudoInverse: 0. ±inf only
+/// for wrenches near 1.8e308; never NaN.
+///
+/// Which limit acted: thrust_limited (the force [fx, fy, fz]), torque_limited (roll/pitch
+/// [tx, ty]), yaw_limited (tz): the achieved wrench misses the command on that part by more
+/// than the allocator's limit_tolerance times the component's reach
+/// (TiltRotorVehicle.max_wrench), so the solver's tolerance never counts; saturated is their
+/// union. speed_bound, tilt_bound (n,): the rotors on a speed bound (ω_min, ω_max, or the
+/// floor or upper boundary of their convex set C_i) or on their tilt bound, within 1e-6.
 #[pyclass(frozen, name = "TiltAllocation", module = "alloc._alloc")]
 pub(crate) struct PyTiltAllocation(TiltAllocation);
 
@@ -79,10 +94,16 @@ impl PyTiltAllocation {
     fn status(&self) -> &'static str {
         self.0.status.name()
     }
-    /// The objective of the program that ran, at the returned thrusts.
+    /// The objective of the program that ran, at the returned thrusts (see the class
+    /// docstring: it differs per method).
     #[getter]
     fn cost(&self) -> f64 {
         self.0.cost
+    }
+    /// |W (Γx − u)|, the weighted wrench residual, the same for every method.
+    #[getter]
+    fn wrench_error(&self) -> f64 {
+        self.0.wrench_error
     }
     /// Interior-point iterations, all solves together.
     #[getter]
@@ -94,54 +115,104 @@ impl PyTiltAllocation {
     fn violations(&self) -> u32 {
         self.0.violations
     }
+    /// The force [fx, fy, fz] was not delivered (see the class docstring).
+    #[getter]
+    fn thrust_limited(&self) -> bool {
+        self.0.thrust_limited
+    }
+    /// The roll/pitch torque [tx, ty] was not delivered.
+    #[getter]
+    fn torque_limited(&self) -> bool {
+        self.0.torque_limited
+    }
+    /// The yaw torque tz was not delivered.
+    #[getter]
+    fn yaw_limited(&self) -> bool {
+        self.0.yaw_limited
+    }
+    /// thrust_limited or torque_limited or yaw_limited.
+    #[getter]
+    fn saturated(&self) -> bool {
+        self.0.saturated
+    }
+    /// The rotors on a speed bound, shape (n,).
+    #[getter]
+    fn speed_bound<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, &self.0.speed_bound)
+    }
+    /// The rotors on their tilt bound, shape (n,).
+    #[getter]
+    fn tilt_bound<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, &self.0.tilt_bound)
+    }
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = &self.0;
         let rebuild = crate::values::unpickler(py, "_tilt_allocation")?;
+        let solve = (r.status.name(), r.cost, r.iterations, r.violations);
+        let explained = (
+            r.wrench_error,
+            [r.thrust_limited, r.torque_limited, r.yaw_limited],
+            r.speed_bound.clone(),
+            r.tilt_bound.clone(),
+        );
         let state = (
             r.omega.clone(),
             r.tilt.clone(),
             r.thrust.clone(),
             r.achieved,
-            r.status.name(),
-            r.cost,
-            r.iterations,
-            r.violations,
+            solve,
+            explained,
         );
         Ok((rebuild, state.into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         let r = &self.0;
         format!(
-            "TiltAllocation(status={:?}, omega={:?}, tilt={:?}, achieved={:?})",
+            "TiltAllocation(status={:?}, omega={:?}, tilt={:?}, achieved={:?}, \
+             wrench_error={:?}, saturated={})",
             r.status.name(),
             r.omega,
             r.tilt,
-            r.achieved
+            r.achieved,
+            r.wrench_error,
+            if r.saturated { "True" } else { "False" }
         )
     }
 }
 
+/// What a `TiltAllocation` pickles besides its arrays: status, cost, iterations, violations.
+type SolveState = (String, f64, u32, u32);
+/// And what explains it: wrench_error, the three limit flags, speed_bound, tilt_bound.
+type Explained = (f64, [bool; 3], Vec<bool>, Vec<bool>);
+
 /// Unpickles a `TiltAllocation`.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 fn _tilt_allocation(
     omega: Vec<f64>,
     tilt: Vec<f64>,
     thrust: Vec<[f64; 2]>,
     achieved: [f64; 6],
-    status: &str,
-    cost: f64,
-    iterations: u32,
-    violations: u32,
+    solve: SolveState,
+    explained: Explained,
 ) -> Result<PyTiltAllocation> {
-    let status = TiltStatus::from_name(status)
+    let (status, cost, iterations, violations) = solve;
+    let (wrench_error, [thrust_limited, torque_limited, yaw_limited], speed_bound, tilt_bound) =
+        explained;
+    let status = TiltStatus::from_name(&status)
         .ok_or_else(|| Error::input(format!("unknown tilt status {status:?}")))?;
-    if tilt.len() != omega.len() || thrust.len() != omega.len() {
+    let n = omega.len();
+    if [
+        tilt.len(),
+        thrust.len(),
+        speed_bound.len(),
+        tilt_bound.len(),
+    ] != [n; 4]
+    {
         return Err(Error::input(
-            "omega, tilt and thrust must have one row per rotor",
+            "omega, tilt, thrust, speed_bound and tilt_bound must have one row per rotor",
         ));
     }
     Ok(PyTiltAllocation(TiltAllocation {
@@ -153,12 +224,50 @@ fn _tilt_allocation(
         cost,
         iterations,
         violations,
+        wrench_error,
+        thrust_limited,
+        torque_limited,
+        yaw_limited,
+        saturated: thrust_limited || torque_limited || yaw_limited,
+        speed_bound,
+        tilt_bound,
     }))
 }
 
+/// The arrays of a `TiltBatchAllocation`, in order: name, dtype, and the shape after the
+/// row count (`N` stands for the rotor count).
+const N: usize = usize::MAX;
+const TILT_FIELDS: [(&str, &str, &[usize]); 15] = [
+    ("omega", "float64", &[N]),
+    ("tilt", "float64", &[N]),
+    ("thrust", "float64", &[N, 2]),
+    ("achieved", "float64", &[6]),
+    ("status", STATUS_DTYPE, &[]),
+    ("cost", "float64", &[]),
+    ("wrench_error", "float64", &[]),
+    ("iterations", "uint32", &[]),
+    ("violations", "uint32", &[]),
+    ("thrust_limited", "bool", &[]),
+    ("torque_limited", "bool", &[]),
+    ("yaw_limited", "bool", &[]),
+    ("saturated", "bool", &[]),
+    ("speed_bound", "bool", &[N]),
+    ("tilt_bound", "bool", &[N]),
+];
+/// Statuses as fixed-width strings long enough for every name, so `out=` can hold any.
+const STATUS_DTYPE: &str = "<U15";
+
+fn field_shape(rows: usize, n: usize, tail: &[usize]) -> Vec<usize> {
+    std::iter::once(rows)
+        .chain(tail.iter().map(|&d| if d == N { n } else { d }))
+        .collect()
+}
+
 /// Vectoring-rotor allocations of a batch, one row per command: omega, tilt (k, n), thrust
-/// (k, n, 2), achieved (k, 6), status (k,) str, cost (k,), iterations and violations (k,)
-/// uint32, with the meanings of TiltAllocation. Picklable.
+/// (k, n, 2), achieved (k, 6), status (k,) str, cost, wrench_error (k,), iterations and
+/// violations (k,) uint32, thrust_limited, torque_limited, yaw_limited, saturated (k,) bool,
+/// speed_bound, tilt_bound (k, n) bool, with the meanings of TiltAllocation. Pass it back as
+/// `out=` to write the next batch of as many rows into its arrays. Picklable.
 #[pyclass(frozen, name = "TiltBatchAllocation", module = "alloc._alloc")]
 pub(crate) struct PyTiltBatch {
     /// Rotor speeds, rad/s, shape (k, n).
@@ -179,13 +288,79 @@ pub(crate) struct PyTiltBatch {
     /// Costs, shape (k,).
     #[pyo3(get)]
     cost: Py<PyAny>,
+    /// Weighted wrench residuals |W (Γx − u)|, shape (k,).
+    #[pyo3(get)]
+    wrench_error: Py<PyAny>,
     /// Iterations, shape (k,).
     #[pyo3(get)]
     iterations: Py<PyAny>,
     /// Violations, shape (k,).
     #[pyo3(get)]
     violations: Py<PyAny>,
+    /// Force not delivered, shape (k,).
+    #[pyo3(get)]
+    thrust_limited: Py<PyAny>,
+    /// Roll/pitch torque not delivered, shape (k,).
+    #[pyo3(get)]
+    torque_limited: Py<PyAny>,
+    /// Yaw torque not delivered, shape (k,).
+    #[pyo3(get)]
+    yaw_limited: Py<PyAny>,
+    /// The union of the three flags, shape (k,).
+    #[pyo3(get)]
+    saturated: Py<PyAny>,
+    /// Rotors on a speed bound, shape (k, n).
+    #[pyo3(get)]
+    speed_bound: Py<PyAny>,
+    /// Rotors on their tilt bound, shape (k, n).
+    #[pyo3(get)]
+    tilt_bound: Py<PyAny>,
     rows: usize,
+}
+
+impl PyTiltBatch {
+    fn arrays(&self) -> [&Py<PyAny>; 15] {
+        [
+            &self.omega,
+            &self.tilt,
+            &self.thrust,
+            &self.achieved,
+            &self.status,
+            &self.cost,
+            &self.wrench_error,
+            &self.iterations,
+            &self.violations,
+            &self.thrust_limited,
+            &self.torque_limited,
+            &self.yaw_limited,
+            &self.saturated,
+            &self.speed_bound,
+            &self.tilt_bound,
+        ]
+    }
+
+    fn from_arrays(arrays: [Py<PyAny>; 15], rows: usize) -> Self {
+        let [omega, tilt, thrust, achieved, status, cost, wrench_error, iterations, violations, thrust_limited, torque_limited, yaw_limited, saturated, speed_bound, tilt_bound] =
+            arrays;
+        Self {
+            omega,
+            tilt,
+            thrust,
+            achieved,
+            status,
+            cost,
+            wrench_error,
+            iterations,
+            violations,
+            thrust_limited,
+            torque_limited,
+            yaw_limited,
+            saturated,
+            speed_bound,
+            tilt_bound,
+            rows,
+        }
+    }
 }
 
 #[pymethods]
@@ -198,49 +373,19 @@ impl PyTiltBatch {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let rebuild = crate::values::unpickler(py, "_tilt_batch")?;
-        let state = (
-            self.omega.clone_ref(py),
-            self.tilt.clone_ref(py),
-            self.thrust.clone_ref(py),
-            self.achieved.clone_ref(py),
-            self.status.clone_ref(py),
-            self.cost.clone_ref(py),
-            self.iterations.clone_ref(py),
-            self.violations.clone_ref(py),
-            self.rows,
-        );
-        Ok((rebuild, state.into_pyobject(py)?))
+        let arrays = self.arrays().map(|a| a.clone_ref(py));
+        Ok((rebuild, (arrays, self.rows).into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         format!("TiltBatchAllocation(rows={})", self.rows)
     }
 }
 
-/// Unpickles a `TiltBatchAllocation` (its arrays are NumPy's own pickles).
+/// Unpickles a `TiltBatchAllocation` (its arrays are NumPy's own pickles; `out=` checks them
+/// when it is used).
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
-fn _tilt_batch(
-    omega: Py<PyAny>,
-    tilt: Py<PyAny>,
-    thrust: Py<PyAny>,
-    achieved: Py<PyAny>,
-    status: Py<PyAny>,
-    cost: Py<PyAny>,
-    iterations: Py<PyAny>,
-    violations: Py<PyAny>,
-    rows: usize,
-) -> PyTiltBatch {
-    PyTiltBatch {
-        omega,
-        tilt,
-        thrust,
-        achieved,
-        status,
-        cost,
-        iterations,
-        violations,
-        rows,
-    }
+fn _tilt_batch(arrays: [Py<PyAny>; 15], rows: usize) -> PyTiltBatch {
+    PyTiltBatch::from_arrays(arrays, rows)
 }
 
 /// A batch's results, column by column, row-major, sized once for the whole batch.
@@ -251,8 +396,13 @@ struct TiltColumns {
     achieved: Vec<f64>,
     status: Vec<&'static str>,
     cost: Vec<f64>,
+    wrench_error: Vec<f64>,
     iterations: Vec<u32>,
     violations: Vec<u32>,
+    /// thrust_limited, torque_limited, yaw_limited, saturated.
+    flags: [Vec<bool>; 4],
+    speed_bound: Vec<bool>,
+    tilt_bound: Vec<bool>,
 }
 
 impl TiltColumns {
@@ -266,6 +416,7 @@ impl TiltColumns {
         let wrenches = rows
             .checked_mul(6)
             .ok_or_else(|| Error::memory("a batch", None))?;
+        let flag = || vec_with_capacity("a batch's limit flags", rows);
         Ok(Self {
             omega: vec_with_capacity("a batch's speeds", per_rotor)?,
             tilt: vec_with_capacity("a batch's tilts", per_rotor)?,
@@ -273,8 +424,12 @@ impl TiltColumns {
             achieved: vec_with_capacity("a batch's wrenches", wrenches)?,
             status: vec_with_capacity("a batch's statuses", rows)?,
             cost: vec_with_capacity("a batch's costs", rows)?,
+            wrench_error: vec_with_capacity("a batch's wrench errors", rows)?,
             iterations: vec_with_capacity("a batch's iterations", rows)?,
             violations: vec_with_capacity("a batch's violations", rows)?,
+            flags: [flag()?, flag()?, flag()?, flag()?],
+            speed_bound: vec_with_capacity("a batch's speed bounds", per_rotor)?,
+            tilt_bound: vec_with_capacity("a batch's tilt bounds", per_rotor)?,
         })
     }
 
@@ -285,55 +440,133 @@ impl TiltColumns {
         self.achieved.extend_from_slice(&r.achieved);
         self.status.push(r.status.name());
         self.cost.push(r.cost);
+        self.wrench_error.push(r.wrench_error);
         self.iterations.push(r.iterations);
         self.violations.push(r.violations);
+        let flags = [
+            r.thrust_limited,
+            r.torque_limited,
+            r.yaw_limited,
+            r.saturated,
+        ];
+        for (column, flag) in self.flags.iter_mut().zip(flags) {
+            column.push(flag);
+        }
+        self.speed_bound.extend_from_slice(&r.speed_bound);
+        self.tilt_bound.extend_from_slice(&r.tilt_bound);
     }
 
-    fn into_batch(self, py: Python<'_>, rows: usize, n: usize) -> Result<PyTiltBatch> {
-        let shape = |e: numpy::ndarray::ShapeError| Error::input(e.to_string());
+    /// Fresh arrays of `shapes` (in [`TILT_FIELDS`] order) holding the columns.
+    fn into_arrays(self, py: Python<'_>, shapes: &[Vec<usize>]) -> Result<[Py<PyAny>; 15]> {
+        fn array<T: numpy::Element>(
+            py: Python<'_>,
+            data: Vec<T>,
+            shape: Option<&Vec<usize>>,
+        ) -> Result<Py<PyAny>> {
+            let shape = shape.cloned().unwrap_or_default();
+            let a = numpy::ndarray::ArrayD::from_shape_vec(shape, data)
+                .map_err(|e| Error::input(e.to_string()))?;
+            Ok(a.into_pyarray(py).into_any().unbind())
+        }
         let names: Vec<Bound<'_, PyString>> = self
             .status
             .iter()
             .map(|s| PyString::intern(py, s))
             .collect();
-        let status = crate::args::asarray(names, "U", py)?;
-        Ok(PyTiltBatch {
-            omega: Array2::from_shape_vec((rows, n), self.omega)
-                .map_err(shape)?
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            tilt: Array2::from_shape_vec((rows, n), self.tilt)
-                .map_err(shape)?
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            thrust: Array3::from_shape_vec((rows, n, 2), self.thrust)
-                .map_err(shape)?
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            achieved: Array2::from_shape_vec((rows, 6), self.achieved)
-                .map_err(shape)?
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            status: status.unbind(),
-            cost: Array1::from_vec(self.cost)
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            iterations: Array1::from_vec(self.iterations)
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            violations: Array1::from_vec(self.violations)
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            rows,
-        })
+        let status = crate::args::asarray(names, STATUS_DTYPE, py)?;
+        let [t, q, y, sat] = self.flags;
+        let at = |k: usize| shapes.get(k);
+        Ok([
+            array(py, self.omega, at(0))?,
+            array(py, self.tilt, at(1))?,
+            array(py, self.thrust, at(2))?,
+            array(py, self.achieved, at(3))?,
+            status.unbind(),
+            array(py, self.cost, at(5))?,
+            array(py, self.wrench_error, at(6))?,
+            array(py, self.iterations, at(7))?,
+            array(py, self.violations, at(8))?,
+            array(py, t, at(9))?,
+            array(py, q, at(10))?,
+            array(py, y, at(11))?,
+            array(py, sat, at(12))?,
+            array(py, self.speed_bound, at(13))?,
+            array(py, self.tilt_bound, at(14))?,
+        ])
     }
+}
+
+/// The arrays of an `out=` batch, checked (dtype, shape, layout, writeable, no shared
+/// memory) before any row is solved, so a bad `out` leaves the allocator as it was.
+fn checked_out<'py>(
+    out: &Bound<'py, PyAny>,
+    input: &Bound<'py, numpy::PyArray2<f64>>,
+    rows: usize,
+    shapes: &[Vec<usize>],
+) -> Result<Bound<'py, PyTiltBatch>> {
+    let b = out.cast::<PyTiltBatch>().cloned().map_err(|_| {
+        Error::input(format!(
+            "out must be a TiltBatchAllocation returned by allocate_batch, got {}",
+            describe(out)
+        ))
+    })?;
+    if b.get().rows != rows {
+        return Err(Error::input(format!(
+            "out holds {} rows, the commands {rows}",
+            b.get().rows
+        )));
+    }
+    let py = out.py();
+    let mut ranges = vec![byte_range(input)];
+    for ((array, (field, dtype, _)), shape) in
+        b.get().arrays().into_iter().zip(TILT_FIELDS).zip(shapes)
+    {
+        let array = array.bind(py);
+        let range = match dtype {
+            "float64" => byte_range(&out_array::<f64>(array, field, dtype, shape)?),
+            "uint32" => byte_range(&out_array::<u32>(array, field, dtype, shape)?),
+            "bool" => byte_range(&out_array::<bool>(array, field, dtype, shape)?),
+            _ => status_range(array, field, shape)?,
+        };
+        ranges.push(range);
+    }
+    if any_overlap(&ranges) {
+        return Err(Error::input(
+            "out must not share memory with the commands, nor its arrays with each other",
+        ));
+    }
+    Ok(b)
+}
+
+/// The byte range of `out.status`, checked as a writeable `<U15` array of `shape`.
+fn status_range(array: &Bound<'_, PyAny>, field: &str, shape: &[usize]) -> Result<(usize, usize)> {
+    let untyped = array.cast::<numpy::PyUntypedArray>().ok();
+    let fits = untyped.is_some_and(|a| {
+        a.shape() == shape
+            && a.is_c_contiguous()
+            && a.dtype()
+                .str()
+                .is_ok_and(|s| s.to_string_lossy() == STATUS_DTYPE)
+    }) && array.getattr("flags")?.getattr("writeable")?.is_truthy()?;
+    match untyped.filter(|_| fits) {
+        Some(a) => {
+            let start: usize = array.getattr("ctypes")?.getattr("data")?.extract()?;
+            Ok((start, start + a.len() * a.dtype().itemsize()))
+        }
+        None => Err(Error::input(format!(
+            "out.{field} must be a C-contiguous, writeable {STATUS_DTYPE} array of shape {shape:?}"
+        ))),
+    }
+}
+
+/// Copies fresh `arrays` into `out`'s (already checked) arrays.
+fn copy_into(py: Python<'_>, out: &PyTiltBatch, arrays: [Py<PyAny>; 15]) -> Result<()> {
+    for (target, source) in out.arrays().into_iter().zip(arrays) {
+        target
+            .bind(py)
+            .call_method1("__setitem__", (py.Ellipsis(), source))?;
+    }
+    Ok(())
 }
 
 fn tilt_one<A: TiltAllocate + Send>(
@@ -349,20 +582,30 @@ fn tilt_one<A: TiltAllocate + Send>(
 
 /// Every row of a batch, in stretches of at most `STRETCH` without the GIL, each holding the
 /// allocator's lock; between them a pending Ctrl-C raises `KeyboardInterrupt`, with the
-/// allocator left between two rows (and another thread's call may run there).
+/// allocator left between two rows (and another thread's call may run there). With `out`,
+/// the results are copied into its arrays, checked before the first row is solved.
 fn tilt_many<A: TiltAllocate + Send>(
     allocator: &Mutex<A>,
     n: usize,
     ob: &Bound<'_, PyAny>,
-) -> Result<PyTiltBatch> {
+    out: Option<&Bound<'_, PyAny>>,
+) -> Result<Py<PyTiltBatch>> {
     guarded(|| {
         let py = ob.py();
         let input = commands::<6>(ob, WRENCH_LAYOUT)?;
         let wrenches = input.as_slice().map_err(PyErr::from)?.as_chunks::<6>().0;
         let rows = wrenches.len();
         // Every row is checked before the first solve, so a bad batch leaves the allocator's
-        // state (its previous solution) as it was.
+        // state (its previous solution) as it was; so is `out`.
         tilt_qp::check_wrenches(wrenches)?;
+        let shapes: Vec<Vec<usize>> = TILT_FIELDS
+            .iter()
+            .map(|(_, _, tail)| field_shape(rows, n, tail))
+            .collect();
+        let target = out
+            .filter(|o| !o.is_none())
+            .map(|o| checked_out(o, &input, rows, &shapes))
+            .transpose()?;
         let mut cols = TiltColumns::with_rows(rows, n)?;
         let mut done = 0;
         while done < rows {
@@ -385,7 +628,14 @@ fn tilt_many<A: TiltAllocate + Send>(
             })?;
             py.check_signals()?;
         }
-        cols.into_batch(py, rows, n)
+        let arrays = cols.into_arrays(py, &shapes)?;
+        match target {
+            Some(b) => {
+                copy_into(py, b.get(), arrays)?;
+                Ok(b.unbind())
+            }
+            None => Ok(Py::new(py, PyTiltBatch::from_arrays(arrays, rows))?),
+        }
     })
 }
 
@@ -404,8 +654,11 @@ struct SettingsArgs<'a, 'py> {
     refinement: Option<&'a Bound<'py, PyAny>>,
 }
 
-/// Largest number of polygon facets and of interior-point iterations accepted.
+/// Largest number of polygon facets accepted.
 const MAX_FACETS: i64 = 1024;
+/// Chords of the polytope when `facets` is not given: within cos(ε_max/8) of the cone, 0.5 %
+/// of thrust lost at ε_max = 0.6 rad.
+const DEFAULT_FACETS: usize = 8;
 
 fn given<'a, 'py>(ob: Option<&'a Bound<'py, PyAny>>) -> Option<&'a Bound<'py, PyAny>> {
     ob.filter(|o| !o.is_none())
@@ -415,15 +668,25 @@ impl SettingsArgs<'_, '_> {
     fn read(&self) -> Result<TiltSettings> {
         let d = TiltSettings::default();
         let facets = match given(self.facets) {
-            Some(f) => usize::try_from(integer(f, "facets", 1, MAX_FACETS)?).unwrap_or(1),
-            None => 8,
+            Some(f) => Some(usize::try_from(integer(f, "facets", 1, MAX_FACETS)?).unwrap_or(1)),
+            None => None,
         };
-        let thrust_set = match given(self.thrust_set) {
-            Some(s) => match choice(s, "thrust_set", &["soc", "polytope"])? {
-                "polytope" => ThrustSet::Polytope { facets },
-                _ => ThrustSet::Soc,
+        let polytope = match given(self.thrust_set) {
+            Some(s) => choice(s, "thrust_set", &["soc", "polytope"])? == "polytope",
+            None => false,
+        };
+        let thrust_set = match (polytope, facets) {
+            (true, facets) => ThrustSet::Polytope {
+                facets: facets.unwrap_or(DEFAULT_FACETS),
             },
-            None => ThrustSet::Soc,
+            (false, None) => ThrustSet::Soc,
+            // The cone has no facets: refuse rather than ignore them.
+            (false, Some(f)) => {
+                return Err(Error::parameter(format!(
+                    "facets = {f} applies to thrust_set=\"polytope\" only (the thrust set is \
+                     the exact cone \"soc\"): pass thrust_set=\"polytope\" or drop facets"
+                )))
+            }
         };
         let max_iter = match given(self.max_iter) {
             Some(m) => {
@@ -455,6 +718,38 @@ impl SettingsArgs<'_, '_> {
                 .map_or(Ok(d.refinement), |s| flag(s, "refinement"))?,
         })
     }
+}
+
+/// `name(TiltRotorVehicle(n=…), thrust_set=…, …)` with every setting.
+fn settings_repr(name: &str, n: usize, s: &TiltSettings) -> String {
+    let facets = match s.thrust_set {
+        ThrustSet::Polytope { facets } => format!(", facets={facets}"),
+        ThrustSet::Soc => String::new(),
+    };
+    let rotor_weights = if s.rotor_weights.is_empty() {
+        "None".to_string()
+    } else {
+        format!("{:?}", s.rotor_weights)
+    };
+    let time_limit = if s.time_limit.is_finite() {
+        format!("{:?}", s.time_limit)
+    } else {
+        "None".to_string()
+    };
+    let py_bool = |b: bool| if b { "True" } else { "False" };
+    format!(
+        "{name}(TiltRotorVehicle(n={n}), thrust_set={:?}{facets}, rotor_weights={rotor_weights}, \
+         smoothing={:?}, wrench_weights={:?}, regularization={:?}, max_iter={}, tolerance={:?}, \
+         time_limit={time_limit}, shortcut={}, refinement={})",
+        s.thrust_set.name(),
+        s.smoothing,
+        s.wrench_weights,
+        s.regularization,
+        s.max_iter,
+        s.tolerance,
+        py_bool(s.shortcut),
+        py_bool(s.refinement)
+    )
 }
 
 /// The constructor's arguments that rebuild `settings` (for pickling and copying).
@@ -499,7 +794,7 @@ macro_rules! solver_allocator {
                                 smoothing = None, wrench_weights = None, regularization = None,
                                 max_iter = None, tolerance = None, time_limit = None,
                                 shortcut = None, refinement = None),
-                   text_signature = "(vehicle, thrust_set='soc', facets=8, *, rotor_weights=None, \
+                   text_signature = "(vehicle, thrust_set='soc', facets=None, *, rotor_weights=None, \
                                      smoothing=0.0, wrench_weights=None, regularization=1e-06, \
                                      max_iter=100, tolerance=1e-08, time_limit=None, \
                                      shortcut=True, refinement=False)")]
@@ -546,6 +841,72 @@ macro_rules! solver_allocator {
             fn thrust_set(&self) -> &'static str {
                 self.settings.thrust_set.name()
             }
+            /// The polytope's chords, or None for the cone.
+            #[getter]
+            fn facets(&self) -> Option<usize> {
+                match self.settings.thrust_set {
+                    ThrustSet::Polytope { facets } => Some(facets),
+                    ThrustSet::Soc => None,
+                }
+            }
+            /// w_i of Σ w_i |f_i|², shape (n,) (all 1 unless given).
+            #[getter]
+            fn rotor_weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                let n = self.vehicle.len();
+                let w = &self.settings.rotor_weights;
+                PyArray1::from_iter(py, (0..n).map(|i| w.get(i).copied().unwrap_or(1.0)))
+            }
+            /// λ of λ|x − x_prev|² (0: off).
+            #[getter]
+            fn smoothing(&self) -> f64 {
+                self.settings.smoothing
+            }
+            /// W of the fallback and of wrench_error, [fx, fy, fz, tx, ty, tz], shape (6,).
+            #[getter]
+            fn wrench_weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                PyArray1::from_slice(py, &self.settings.wrench_weights)
+            }
+            /// ρ of the fallback's ρ Σ w_i |f_i|².
+            #[getter]
+            fn regularization(&self) -> f64 {
+                self.settings.regularization
+            }
+            /// Clarabel's iteration limit.
+            #[getter]
+            fn max_iter(&self) -> u32 {
+                self.settings.max_iter
+            }
+            /// Clarabel's gap and feasibility tolerance.
+            #[getter]
+            fn tolerance(&self) -> f64 {
+                self.settings.tolerance
+            }
+            /// Time limit per solve, s, or None for none.
+            #[getter]
+            fn time_limit(&self) -> Option<f64> {
+                self.settings.time_limit.is_finite().then_some(self.settings.time_limit)
+            }
+            /// Whether the closed-form optimum is tried first.
+            #[getter]
+            fn shortcut(&self) -> bool {
+                self.settings.shortcut
+            }
+            /// Whether Clarabel refines each KKT solve.
+            #[getter]
+            fn refinement(&self) -> bool {
+                self.settings.refinement
+            }
+            /// The limit flags' relative tolerance: max(1e-6, 100 × tolerance) of each
+            /// wrench component's reach (the solver stops within `tolerance`).
+            #[getter]
+            fn limit_tolerance(&self) -> f64 {
+                lock(&self.solver).limit_tolerance()
+            }
+            /// Forgets the previous command (and so the smoothing's reference): the next call
+            /// gives what a fresh allocator's first call gives.
+            fn reset(&self, py: Python<'_>) {
+                py.detach(|| lock(&self.solver).reset());
+            }
             /// The TiltRotorVehicle allocated for.
             #[getter]
             fn vehicle(&self) -> PyTiltRotorVehicle {
@@ -557,10 +918,18 @@ macro_rules! solver_allocator {
                 tilt_one(&self.solver, command)
             }
             /// Allocates every row of `commands` (shape (k, 6)) in order, as `allocate` would
-            /// one after the other: a TiltBatchAllocation. Ctrl-C interrupts it between rows;
-            /// another thread sharing this allocator may run between its 20 ms stretches.
-            fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> Result<PyTiltBatch> {
-                tilt_many(&self.solver, self.vehicle.len(), commands)
+            /// one after the other: a TiltBatchAllocation. `out`: a TiltBatchAllocation of k
+            /// rows (for this vehicle) to write into and return instead of a fresh one
+            /// (checked before the first row: dtype, shape, layout, no shared memory).
+            /// Ctrl-C interrupts it between rows; another thread sharing this allocator may
+            /// run between its 20 ms stretches.
+            #[pyo3(signature = (commands, out = None))]
+            fn allocate_batch(
+                &self,
+                commands: &Bound<'_, PyAny>,
+                out: Option<&Bound<'_, PyAny>>,
+            ) -> Result<Py<PyTiltBatch>> {
+                tilt_many(&self.solver, self.vehicle.len(), commands, out)
             }
             fn __getnewargs_ex__<'py>(
                 &self,
@@ -571,12 +940,7 @@ macro_rules! solver_allocator {
                 Ok((PyTuple::new(py, [vehicle])?, kwargs))
             }
             fn __repr__(&self) -> String {
-                format!(
-                    "{}(TiltRotorVehicle(n={}), thrust_set={:?})",
-                    $name,
-                    self.vehicle.len(),
-                    self.settings.thrust_set.name()
-                )
+                settings_repr($name, self.vehicle.len(), &self.settings)
             }
         }
     };
@@ -589,14 +953,20 @@ solver_allocator!(
     "The proposed allocator of Nery, Bezerra & Santos: Problem 2 on the convex set C, with
 the bounded fallback min |W(Γx − u)|² + ρ|x|² over C for wrenches outside it.
 
-vehicle: a TiltRotorVehicle. thrust_set: \"soc\" (the exact cone |f| ≤ k_f ω_max²) or
-\"polytope\" (an inscribed polygon of `facets` chords, conservative). rotor_weights: w_i of
-the cost Σ w_i |f_i|² (default all 1). smoothing: λ of λ|x − x_prev|² (default 0, off).
-wrench_weights: W of the fallback, [fx, fy, fz, tx, ty, tz] (default torques 10× forces,
-so attitude is kept before translation). regularization: ρ (1e-6). max_iter (100),
-tolerance (1e-8), time_limit (s, None: none): Clarabel's limits. shortcut: try the
-closed-form optimum first (exact when it lies in C). refinement: Clarabel's iterative
-refinement (off: same accuracy here, a third faster).
+vehicle: a TiltRotorVehicle. thrust_set: \"soc\" (the default: the exact cone
+|f| ≤ k_f ω_max², so every speed the rotors have is usable) or \"polytope\" (an inscribed
+polygon of `facets` chords, default 8: conservative, it gives up a little thrust between
+its vertices). facets with \"soc\" is refused (InvalidParameterError), not ignored.
+rotor_weights: w_i of the cost Σ w_i |f_i|² (default all 1: every rotor's thrust costs
+the same). smoothing: λ of λ|x − x_prev|² (default 0: no pull towards the previous command,
+so each command is allocated on its own). wrench_weights: W of the fallback and of
+wrench_error, [fx, fy, fz, tx, ty, tz] (default torques 10× forces: beyond reach, attitude
+is kept before translation). regularization: ρ (1e-6: keeps the fallback strictly convex,
+far too small to move a solution). max_iter (100), tolerance (1e-8), time_limit (s, None:
+none): Clarabel's limits. shortcut: try the closed-form optimum first (default on: exact
+when it lies in C, and then no program is solved). refinement: Clarabel's iterative
+refinement (off: same accuracy here, a third faster). Each setting is readable as a
+property of the same name.
 
 Keeps its previous solution between calls; one allocator shared between threads
 serialises its calls. Pickles as its configuration (a fresh state on the other side).
@@ -651,9 +1021,29 @@ impl PyTiltPseudoInverse {
     fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyTiltAllocation> {
         tilt_one(&self.solver, command)
     }
-    /// Allocates every row of `commands` (shape (k, 6)): a TiltBatchAllocation.
-    fn allocate_batch(&self, commands: &Bound<'_, PyAny>) -> Result<PyTiltBatch> {
-        tilt_many(&self.solver, self.vehicle.len(), commands)
+    /// Allocates every row of `commands` (shape (k, 6)): a TiltBatchAllocation; `out` as
+    /// for TiltAllocator.allocate_batch.
+    #[pyo3(signature = (commands, out = None))]
+    fn allocate_batch(
+        &self,
+        commands: &Bound<'_, PyAny>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> Result<Py<PyTiltBatch>> {
+        tilt_many(&self.solver, self.vehicle.len(), commands, out)
+    }
+    /// W of wrench_error: the solver methods' default, torques 10× forces, shape (6,).
+    #[getter]
+    fn wrench_weights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &lock(&self.solver).wrench_weights())
+    }
+    /// The limit flags' relative tolerance, 1e-9 (a closed form: rounding only).
+    #[getter]
+    fn limit_tolerance(&self) -> f64 {
+        lock(&self.solver).limit_tolerance()
+    }
+    /// Stateless: does nothing (for the same interface as the solver methods).
+    fn reset(&self) {
+        lock(&self.solver).reset();
     }
     fn __getnewargs__(&self) -> (PyTiltRotorVehicle,) {
         (self.vehicle(),)

@@ -4,7 +4,7 @@ use clarabel::solver::SolverStatus;
 
 use crate::error::TiltError;
 use crate::problem::{ExactProblem, Outcome, RelaxedProblem};
-use crate::sets::{clip, speed_and_tilt, upright, violations};
+use crate::sets::{clip, on_bounds, speed_and_tilt, upright, violations, ThrustSet};
 use crate::settings::TiltSettings;
 use crate::shortcut::Unconstrained;
 use crate::vehicle::{TiltRotorVehicle, MAX_ROTORS};
@@ -102,6 +102,25 @@ pub struct TiltAllocation {
     /// Speed and tilt bounds the method's raw output violated before the final clip
     /// (0 for the optimisation methods up to the solver tolerance).
     pub violations: u32,
+    /// `|W (Γ x − u)|`, the 2-norm of the weighted wrench residual at the returned thrusts,
+    /// `W` the allocator's wrench weights ([`TiltAllocate::wrench_weights`]): the same
+    /// measure for every method, unlike `cost`.
+    pub wrench_error: f64,
+    /// The force `[f_x, f_y, f_z]` delivered misses the command's (any component).
+    pub thrust_limited: bool,
+    /// The roll/pitch torque `[τ_x, τ_y]` delivered misses the command's.
+    pub torque_limited: bool,
+    /// The yaw torque `τ_z` delivered misses the command's.
+    pub yaw_limited: bool,
+    /// `thrust_limited || torque_limited || yaw_limited`. "Misses" means by more than
+    /// [`TiltAllocate::limit_tolerance`] times the component's reach
+    /// ([`TiltRotorVehicle::max_wrench`]), so the solver's tolerance never counts.
+    pub saturated: bool,
+    /// Per rotor: on a speed bound (`ω_min`, `ω_max`, or the floor or upper boundary of its
+    /// convex set `C_i`), within [`crate::ON_BOUND_TOLERANCE`].
+    pub speed_bound: Vec<bool>,
+    /// Per rotor: on its tilt bound `|ε| = ε_max`, within [`crate::ON_BOUND_TOLERANCE`].
+    pub tilt_bound: Vec<bool>,
 }
 
 impl TiltAllocation {
@@ -118,6 +137,58 @@ impl TiltAllocation {
             cost: 0.0,
             iterations: 0,
             violations: 0,
+            wrench_error: 0.0,
+            thrust_limited: false,
+            torque_limited: false,
+            yaw_limited: false,
+            saturated: false,
+            speed_bound: vec![false; n],
+            tilt_bound: vec![false; n],
+        }
+    }
+
+    /// Fills what explains the result, from the command `u`: the wrench error, the limit
+    /// flags and the rotors on a bound.
+    fn explain(&mut self, vehicle: &TiltRotorVehicle, u: &[f64; 6], limits: &Limits) {
+        let residual: [f64; 6] = core::array::from_fn(|k| {
+            let (a, c) = (
+                self.achieved.get(k).copied().unwrap_or(0.0),
+                u.get(k).copied().unwrap_or(0.0),
+            );
+            a - c
+        });
+        let weighted = residual
+            .iter()
+            .zip(&limits.wrench_weights)
+            .map(|(r, w)| (r * w).abs());
+        // Scaled by the largest term, as `hypot`, so huge residuals do not overflow.
+        let largest = weighted.clone().fold(0.0f64, f64::max);
+        self.wrench_error = if largest > 0.0 && largest.is_finite() {
+            largest * weighted.map(|x| (x / largest).powi(2)).sum::<f64>().sqrt()
+        } else {
+            largest
+        };
+        let missed: [bool; 6] = core::array::from_fn(|k| {
+            let reach = vehicle.max_wrench().get(k).copied().unwrap_or(0.0);
+            residual
+                .get(k)
+                .is_some_and(|r| r.abs() > limits.tolerance * reach)
+        });
+        let [fx, fy, fz, tx, ty, tz] = missed;
+        self.thrust_limited = fx || fy || fz;
+        self.torque_limited = tx || ty;
+        self.yaw_limited = tz;
+        self.saturated = self.thrust_limited || self.torque_limited || self.yaw_limited;
+        let n = vehicle.len();
+        self.speed_bound.resize(n, false);
+        self.tilt_bound.resize(n, false);
+        let rotors = vehicle
+            .rotors()
+            .iter()
+            .zip(self.omega.iter().zip(&self.tilt));
+        let flags = self.speed_bound.iter_mut().zip(self.tilt_bound.iter_mut());
+        for ((rotor, (omega, tilt)), (speed, tilt_flag)) in rotors.zip(flags) {
+            (*speed, *tilt_flag) = on_bounds(rotor, limits.thrust_set, *omega, *tilt);
         }
     }
 
@@ -162,15 +233,64 @@ pub fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), TiltError> {
     }
 }
 
+/// What explains a result: the wrench weights, the limit flags' tolerance, the thrust set.
+struct Limits {
+    wrench_weights: [f64; 6],
+    tolerance: f64,
+    thrust_set: ThrustSet,
+}
+
+/// The limit flags' tolerance of the closed-form pseudo-inverse: rounding is about 1e-15 of
+/// the reach, as for the hexacopter's closed forms (`wca_core::LIMIT_TOLERANCE`).
+pub const CLOSED_FORM_LIMIT_TOLERANCE: f64 = 1e-9;
+
+/// The least limit flags' tolerance of the interior-point methods: Clarabel stops when its
+/// residuals fall below `tolerance` (1e-8 by default) relative to the data, and the final clip
+/// to the true bounds moves a rotor by up to [`crate::BOUND_TOLERANCE`] (1e-7); 1e-6 of the
+/// reach is above both. A looser solver `tolerance` raises it to `100 × tolerance`.
+pub const SOLVER_LIMIT_TOLERANCE: f64 = 1e-6;
+
+fn solver_limit_tolerance(settings: &TiltSettings) -> f64 {
+    SOLVER_LIMIT_TOLERANCE.max(100.0 * settings.tolerance)
+}
+
 /// A vectoring-rotor allocation method: `u = [f_x, f_y, f_z, τ_x, τ_y, τ_z]` in, rotor
-/// speeds and tilts out.
+/// speeds and tilts out. The force `[f_x, f_y, f_z]` is the "thrust" axis of the limit
+/// flags, `[τ_x, τ_y]` the "torque" (roll/pitch) axis, `τ_z` the "yaw" axis.
 pub trait TiltAllocate {
     /// The vehicle allocated for.
     fn vehicle(&self) -> &TiltRotorVehicle;
 
+    /// The method itself: fills `out`'s speeds, tilts, thrusts, wrench, status, cost,
+    /// iterations and violations (what [`allocate_into`](Self::allocate_into) then explains).
+    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError>;
+
+    /// The wrench weights `W` of [`TiltAllocation::wrench_error`].
+    fn wrench_weights(&self) -> [f64; 6];
+
+    /// The relative tolerance of the limit flags ([`TiltAllocation::saturated`]).
+    fn limit_tolerance(&self) -> f64;
+
+    /// The convex thrust set whose boundary counts as a speed bound
+    /// ([`TiltAllocation::speed_bound`]).
+    fn thrust_set(&self) -> ThrustSet;
+
+    /// Forgets the previous command and any solver state: the next call gives what a fresh
+    /// allocator's first call gives. Not for the hot path (it may rebuild the programs).
+    fn reset(&mut self);
+
     /// Allocates `u` into `out` (sized for this vehicle by [`TiltAllocation::new`]; resized
     /// if not), reusing its buffers.
-    fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError>;
+    fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+        self.solve_into(u, out)?;
+        let limits = Limits {
+            wrench_weights: self.wrench_weights(),
+            tolerance: self.limit_tolerance(),
+            thrust_set: self.thrust_set(),
+        };
+        out.explain(self.vehicle(), u, &limits);
+        Ok(())
+    }
 
     /// Allocates `u`.
     fn allocate(&mut self, u: &[f64; 6]) -> Result<TiltAllocation, TiltError> {
@@ -200,6 +320,13 @@ impl Memory {
         Self {
             candidate: previous.clone(),
             previous,
+        }
+    }
+
+    /// Back to the upright start, as [`new`](Self::new).
+    fn reset(&mut self, vehicle: &TiltRotorVehicle) {
+        for (slot, x) in self.previous.iter_mut().zip(start(vehicle)) {
+            *slot = x;
         }
     }
 
@@ -325,7 +452,29 @@ impl TiltAllocate for TiltAllocator {
         &self.vehicle
     }
 
-    fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    fn wrench_weights(&self) -> [f64; 6] {
+        self.settings.wrench_weights
+    }
+
+    fn limit_tolerance(&self) -> f64 {
+        solver_limit_tolerance(&self.settings)
+    }
+
+    fn thrust_set(&self) -> ThrustSet {
+        self.settings.thrust_set
+    }
+
+    /// Rebuilds the programs too, so that no solver state (scalings, workspaces) of earlier
+    /// commands remains: the next call is exactly a fresh allocator's first. (Building
+    /// succeeded once with these settings; should it fail now, only the command is reset.)
+    fn reset(&mut self) {
+        match Self::new(self.vehicle.clone(), self.settings.clone()) {
+            Ok(fresh) => *self = fresh,
+            Err(_) => self.memory.reset(&self.vehicle),
+        }
+    }
+
+    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
         // Beyond reach Problem 2 is infeasible: straight to the fallback, and Clarabel never
         // sees a huge `b`.
@@ -395,7 +544,29 @@ impl TiltAllocate for TiltRelaxed {
         &self.vehicle
     }
 
-    fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    fn wrench_weights(&self) -> [f64; 6] {
+        self.settings.wrench_weights
+    }
+
+    fn limit_tolerance(&self) -> f64 {
+        solver_limit_tolerance(&self.settings)
+    }
+
+    fn thrust_set(&self) -> ThrustSet {
+        self.settings.thrust_set
+    }
+
+    /// Rebuilds the programs too, so that no solver state (scalings, workspaces) of earlier
+    /// commands remains: the next call is exactly a fresh allocator's first. (Building
+    /// succeeded once with these settings; should it fail now, only the command is reset.)
+    fn reset(&mut self) {
+        match Self::new(self.vehicle.clone(), self.settings.clone()) {
+            Ok(fresh) => *self = fresh,
+            Err(_) => self.memory.reset(&self.vehicle),
+        }
+    }
+
+    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
         out.iterations = 0;
         run_fallback(
@@ -434,7 +605,25 @@ impl TiltAllocate for TiltPseudoInverse {
         &self.vehicle
     }
 
-    fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    /// The default wrench weights of [`TiltSettings`] (torques 10× forces), so that its
+    /// `wrench_error` compares with the solver methods' at their defaults.
+    fn wrench_weights(&self) -> [f64; 6] {
+        TiltSettings::default().wrench_weights
+    }
+
+    fn limit_tolerance(&self) -> f64 {
+        CLOSED_FORM_LIMIT_TOLERANCE
+    }
+
+    /// Its clip is to the true bounds, which the cone holds exactly.
+    fn thrust_set(&self) -> ThrustSet {
+        ThrustSet::Soc
+    }
+
+    /// Stateless: nothing to forget.
+    fn reset(&mut self) {}
+
+    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;
         let pinv = self.vehicle.effectiveness_pinv();
         for (x, row) in self.x.iter_mut().zip(pinv.row_iter()) {

@@ -32,9 +32,9 @@ mod vehicle;
 
 pub use allocator::{
     check_wrenches, TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed,
-    TiltStatus,
+    TiltStatus, CLOSED_FORM_LIMIT_TOLERANCE, SOLVER_LIMIT_TOLERANCE,
 };
 pub use error::TiltError;
-pub use sets::{ThrustSet, BOUND_TOLERANCE};
+pub use sets::{ThrustSet, BOUND_TOLERANCE, ON_BOUND_TOLERANCE};
 pub use settings::TiltSettings;
 pub use vehicle::{Rotor, TiltRotorVehicle, MAX_ROTORS};

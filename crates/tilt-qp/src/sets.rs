@@ -95,3 +95,28 @@ pub(crate) fn violations(rotor: &Rotor, omega: f64, tilt: f64) -> u32 {
     let tilt_ok = tilt.abs() <= rotor.tilt_max * (1.0 + tol) + tol;
     u32::from(!speed_ok) + u32::from(!tilt_ok)
 }
+
+/// Relative tolerance within which a returned rotor counts as sitting on a bound: the
+/// interior-point solvers stop within `tolerance` (1e-8 by default) of an active constraint,
+/// and the speed is a square root of the thrust, so 1e-6 leaves two decades of margin.
+pub const ON_BOUND_TOLERANCE: f64 = 1e-6;
+
+/// Whether a returned rotor (speed, tilt and the thrust they give) sits on a speed bound and
+/// on its tilt bound: `ω` at `ω_min` or `ω_max`, or the thrust on the floor `f_z = k_f ω_min²`
+/// or the upper boundary (cone or chord) of `C_i`; `|ε|` at `ε_max`.
+pub(crate) fn on_bounds(rotor: &Rotor, set: ThrustSet, omega: f64, tilt: f64) -> (bool, bool) {
+    let tol = ON_BOUND_TOLERANCE;
+    let [fy, fz] = [-tilt.sin(), tilt.cos()].map(|c| c * rotor.kf * omega * omega);
+    let speed = omega <= rotor.omega_min * (1.0 + tol)
+        || omega >= rotor.omega_max * (1.0 - tol)
+        || fz <= rotor.thrust_min() * (1.0 + tol)
+        || match set {
+            ThrustSet::Soc => false,
+            ThrustSet::Polytope { facets } => {
+                let slack = tol * rotor.thrust_max();
+                chords(rotor, facets).any(|(a, b)| a[0] * fy + a[1] * fz >= b - slack)
+            }
+        };
+    let tilt = tilt.abs() >= rotor.tilt_max * (1.0 - tol) - tol;
+    (speed, tilt)
+}

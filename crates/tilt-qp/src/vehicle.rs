@@ -315,7 +315,7 @@ impl TiltRotorVehicle {
 
     /// Per component, a bound on the wrench any thrust vector within the rotors' limits
     /// produces: `|Γ| T_max`.
-    pub(crate) fn max_wrench(&self) -> &[f64; 6] {
+    pub fn max_wrench(&self) -> &[f64; 6] {
         &self.max_wrench
     }
 }

@@ -1,7 +1,7 @@
 //! Batches: the output slices (each optional, so a caller pays only for what it reads), their
 //! checks, and the driver that runs a method's kernel `LANES` commands at a time.
 
-use crate::allocator::{allocate_one, check_finite, clip_sq, Allocation, Kernel};
+use crate::allocator::{allocate_one, check_finite, clip_sq, limit_masks, Allocation, Kernel};
 use crate::error::AllocError;
 use crate::real::{Lanes, Real, LANES};
 
@@ -17,6 +17,12 @@ pub struct BatchOutput<'a> {
     pub achieved: Option<&'a mut [[f64; 4]]>,
     /// `[a, b, c]`.
     pub weights: Option<&'a mut [[f64; 3]]>,
+    /// See [`Allocation::thrust_limited`].
+    pub thrust_limited: Option<&'a mut [bool]>,
+    /// See [`Allocation::torque_limited`].
+    pub torque_limited: Option<&'a mut [bool]>,
+    /// See [`Allocation::yaw_limited`].
+    pub yaw_limited: Option<&'a mut [bool]>,
     /// See [`Allocation::saturated`].
     pub saturated: Option<&'a mut [bool]>,
 }
@@ -72,19 +78,24 @@ fn slots<T>(s: Option<&mut [T]>) -> impl Iterator<Item = Option<&mut T>> {
 }
 
 impl<'a> BatchOutput<'a> {
-    /// Every output, each with `rows` rows.
+    /// Every output, each with `rows` rows; `flags` are `[thrust_limited, torque_limited,
+    /// yaw_limited, saturated]`.
     pub fn all(
         omega: &'a mut [[f64; 6]],
         omega_sq: &'a mut [[f64; 6]],
         achieved: &'a mut [[f64; 4]],
         weights: &'a mut [[f64; 3]],
-        saturated: &'a mut [bool],
+        flags: [&'a mut [bool]; 4],
     ) -> Self {
+        let [thrust_limited, torque_limited, yaw_limited, saturated] = flags;
         Self {
             omega: Some(omega),
             omega_sq: Some(omega_sq),
             achieved: Some(achieved),
             weights: Some(weights),
+            thrust_limited: Some(thrust_limited),
+            torque_limited: Some(torque_limited),
+            yaw_limited: Some(yaw_limited),
             saturated: Some(saturated),
         }
     }
@@ -95,6 +106,9 @@ impl<'a> BatchOutput<'a> {
             self.omega_sq.as_ref().map(|s| s.len()),
             self.achieved.as_ref().map(|s| s.len()),
             self.weights.as_ref().map(|s| s.len()),
+            self.thrust_limited.as_ref().map(|s| s.len()),
+            self.torque_limited.as_ref().map(|s| s.len()),
+            self.yaw_limited.as_ref().map(|s| s.len()),
             self.saturated.as_ref().map(|s| s.len()),
         ];
         match rows.into_iter().flatten().find(|&got| got != expected) {
@@ -109,6 +123,9 @@ impl<'a> BatchOutput<'a> {
         let (omega_sq, omega_sq_rest) = split(self.omega_sq, mid)?;
         let (achieved, achieved_rest) = split(self.achieved, mid)?;
         let (weights, weights_rest) = split(self.weights, mid)?;
+        let (thrust_limited, thrust_rest) = split(self.thrust_limited, mid)?;
+        let (torque_limited, torque_rest) = split(self.torque_limited, mid)?;
+        let (yaw_limited, yaw_rest) = split(self.yaw_limited, mid)?;
         let (saturated, saturated_rest) = split(self.saturated, mid)?;
         Ok((
             Self {
@@ -116,6 +133,9 @@ impl<'a> BatchOutput<'a> {
                 omega_sq,
                 achieved,
                 weights,
+                thrust_limited,
+                torque_limited,
+                yaw_limited,
                 saturated,
             },
             Self {
@@ -123,6 +143,9 @@ impl<'a> BatchOutput<'a> {
                 omega_sq: omega_sq_rest,
                 achieved: achieved_rest,
                 weights: weights_rest,
+                thrust_limited: thrust_rest,
+                torque_limited: torque_rest,
+                yaw_limited: yaw_rest,
                 saturated: saturated_rest,
             },
         ))
@@ -134,14 +157,21 @@ impl<'a> BatchOutput<'a> {
             .zip(slots(self.omega_sq))
             .zip(slots(self.achieved))
             .zip(slots(self.weights))
-            .zip(slots(self.saturated))
+            .zip(
+                slots(self.thrust_limited)
+                    .zip(slots(self.torque_limited))
+                    .zip(slots(self.yaw_limited))
+                    .zip(slots(self.saturated)),
+            )
             .map(
-                |((((omega, omega_sq), achieved), weights), saturated)| RowSlots {
-                    omega,
-                    omega_sq,
-                    achieved,
-                    weights,
-                    saturated,
+                |((((omega, omega_sq), achieved), weights), (((thrust, torque), yaw), sat))| {
+                    RowSlots {
+                        omega,
+                        omega_sq,
+                        achieved,
+                        weights,
+                        flags: [thrust, torque, yaw, sat],
+                    }
                 },
             )
     }
@@ -153,7 +183,8 @@ pub(crate) struct RowSlots<'a> {
     omega_sq: Option<&'a mut [f64; 6]>,
     achieved: Option<&'a mut [f64; 4]>,
     weights: Option<&'a mut [f64; 3]>,
-    saturated: Option<&'a mut bool>,
+    /// `[thrust_limited, torque_limited, yaw_limited, saturated]`.
+    flags: [Option<&'a mut bool>; 4],
 }
 
 fn put<T: Copy>(slot: Option<&mut T>, value: T) {
@@ -169,7 +200,11 @@ impl RowSlots<'_> {
         put(self.omega_sq, r.omega_sq);
         put(self.achieved, r.achieved);
         put(self.weights, r.weights);
-        put(self.saturated, r.saturated);
+        let [thrust, torque, yaw, sat] = self.flags;
+        put(thrust, r.thrust_limited);
+        put(torque, r.torque_limited);
+        put(yaw, r.yaw_limited);
+        put(sat, r.saturated);
     }
 }
 
@@ -239,47 +274,65 @@ fn grouped<T>(s: Option<&mut [T]>) -> Grouped<'_, T> {
 }
 
 /// The batch driver: sizes already checked by [`validate`]. Each wanted output is written;
-/// `ω` (a square root per rotor) and `A Ω` (24 products) are computed only when wanted.
+/// `ω` (a square root per rotor) and `A Ω` (24 products) are computed only when wanted (`A Ω`
+/// also for CCA's limit flags).
 #[inline(always)]
 fn rows<K: Kernel>(kernel: &K, commands: &[[f64; 4]], out: BatchOutput<'_>) {
     let (mixer, bounds) = (kernel.mixer(), kernel.bounds());
     let (cmd_groups, rest) = commands.as_chunks::<LANES>();
     let (mut omega, mut omega_sq) = (grouped(out.omega), grouped(out.omega_sq));
     let (mut achieved, mut weights) = (grouped(out.achieved), grouped(out.weights));
-    let mut saturated = grouped(out.saturated);
+    let mut flags = [
+        grouped(out.thrust_limited),
+        grouped(out.torque_limited),
+        grouped(out.yaw_limited),
+        grouped(out.saturated),
+    ];
+    let want_flags = flags.iter().any(|f| f.groups.is_some());
+    let want_wrench = achieved.groups.is_some() || (want_flags && !K::PRODUCED_IS_DELIVERED);
     for (g, group) in cmd_groups.iter().enumerate() {
-        let d = kernel.decide(to_lanes(group));
+        let command = to_lanes(group);
+        let d = kernel.decide(command);
         let clipped_sq = clip_sq(bounds, d.omega_sq);
         if let Some(o) = omega.group(g) {
             *o = to_rows(&clipped_sq.map(Lanes::sqrt));
         }
-        if let Some(ach) = achieved.group(g) {
-            *ach = to_rows(&mixer.wrench(&clipped_sq));
+        let wrench = want_wrench.then(|| mixer.wrench(&clipped_sq));
+        if let (Some(ach), Some(wrench)) = (achieved.group(g), wrench.as_ref()) {
+            *ach = to_rows(wrench);
         }
         if let Some(w) = weights.group(g) {
             *w = to_rows(&d.weights);
         }
-        let clipped_rows = to_rows(&clipped_sq);
-        if let Some(sat) = saturated.group(g) {
-            let raw = to_rows(&d.omega_sq);
-            for ((s, reduced), (clipped, raw)) in sat
-                .iter_mut()
-                .zip(d.reduced.0)
-                .zip(clipped_rows.iter().zip(raw))
-            {
-                *s = reduced != 0.0 || (K::REPORTS_CLIPPING && *clipped != raw);
+        if want_flags {
+            let delivered = match wrench {
+                Some(wrench) if !K::PRODUCED_IS_DELIVERED => wrench,
+                _ => d.produced,
+            };
+            let [thrust, torque, yaw] = limit_masks(kernel.tolerances(), command, delivered);
+            let any = thrust.max(torque).max(yaw);
+            for (flag, mask) in flags.iter_mut().zip([thrust, torque, yaw, any]) {
+                if let Some(f) = flag.group(g) {
+                    for (slot, m) in f.iter_mut().zip(mask.0) {
+                        *slot = m != 0.0;
+                    }
+                }
             }
         }
         if let Some(osq) = omega_sq.group(g) {
-            *osq = clipped_rows;
+            *osq = to_rows(&clipped_sq);
         }
     }
+    let [thrust, torque, yaw, sat] = flags.map(|f| f.rest);
     let rest_out = BatchOutput {
         omega: omega.rest,
         omega_sq: omega_sq.rest,
         achieved: achieved.rest,
         weights: weights.rest,
-        saturated: saturated.rest,
+        thrust_limited: thrust,
+        torque_limited: torque,
+        yaw_limited: yaw,
+        saturated: sat,
     };
     for (command, row) in rest.iter().zip(rest_out.into_rows()) {
         row.write(&allocate_one(kernel, *command));

@@ -1,4 +1,4 @@
-use crate::allocator::{Allocation, Allocator, Decision, Kernel};
+use crate::allocator::{limit_tolerances, Allocation, Allocator, Decision, Kernel};
 use crate::batch::BatchOutput;
 use crate::dispatch;
 use crate::error::AllocError;
@@ -13,6 +13,7 @@ pub struct Cca {
     hexa: Hexacopter,
     inverse: WeightedInverse,
     bounds: (f64, f64),
+    tolerances: [f64; 4],
 }
 
 impl Cca {
@@ -22,17 +23,21 @@ impl Cca {
             hexa,
             inverse: WeightedInverse::new(&hexa),
             bounds: hexa.omega_sq_bounds(),
+            tolerances: limit_tolerances(&hexa),
         }
     }
 }
 
 impl Kernel for Cca {
-    const REPORTS_CLIPPING: bool = true;
+    const PRODUCED_IS_DELIVERED: bool = false;
     fn mixer(&self) -> &WeightedInverse {
         &self.inverse
     }
     fn bounds(&self) -> (f64, f64) {
         self.bounds
+    }
+    fn tolerances(&self) -> &[f64; 4] {
+        &self.tolerances
     }
     #[inline(always)]
     fn decide<R: Real>(&self, command: [R; 4]) -> Decision<R> {
@@ -40,7 +45,7 @@ impl Kernel for Cca {
         Decision {
             weights,
             omega_sq: self.inverse.omega_sq(weights, command),
-            reduced: R::splat(0.0),
+            produced: command,
         }
     }
 }

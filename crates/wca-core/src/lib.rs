@@ -50,6 +50,6 @@ pub use mixer::WeightedInverse;
 #[cfg(feature = "rayon")]
 pub use parallel::allocate_batch_parallel;
 pub use real::{Lanes, Real, LANES};
-pub use vehicle::Hexacopter;
+pub use vehicle::{Hexacopter, LIMIT_TOLERANCE, PAPER_YAW_FRACTION};
 pub use wca::{Wca, WcaMode, WcaPlan};
 pub use weights::{edge_weights, hexagon_norm, interpolated_weights};

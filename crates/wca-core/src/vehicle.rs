@@ -2,6 +2,16 @@ use crate::error::AllocError;
 use crate::math::SQRT_3;
 use crate::real::Real;
 
+/// `γ` of the WCA paper's yaw reserve (Section VII-A2): 5 % of the thrust range's top.
+pub const PAPER_YAW_FRACTION: f64 = 0.05;
+
+/// Relative tolerance of the limit flags of a result ([`crate::Allocation`]): an axis counts
+/// as limited when the delivered wrench misses the command on it by more than this times the
+/// axis's reach ([`Hexacopter::axis_reach`]). The laws are closed forms whose rounding is
+/// about 1e-15 of the reach, so 1e-9 leaves six decades for rounding and flags every real
+/// reduction larger than a billionth of what the axis can do.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
 /// A planar hexacopter as in Fig. 1 of the WCA paper: six rotors on a circle of radius
 /// `arm`, rotor 1 on the nose (+x) arm, spin directions alternating.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -142,6 +152,28 @@ impl Hexacopter {
     /// The largest producible yaw torque, eq. (8): `κ/(2μ) (T_max − T_min)`.
     pub fn yaw_torque_max(&self) -> f64 {
         self.kappa / (2.0 * self.mu) * (self.thrust_max() - self.thrust_min())
+    }
+
+    /// The yaw reserve the WCA paper's simulations keep, as the project reads it: the paper
+    /// reserves `γ = 5 %` "of the total thrust" for yaw (Section VII-A2), read as the thrust
+    /// margin `T_N = γ T_max`, hence `N_max = (κ/μ) γ T_max` (0.0552 N·m on Table 1).
+    /// The default yaw reserve of WCA, `reachable` and the simulator.
+    pub fn paper_yaw_reserve(&self) -> f64 {
+        self.kappa / self.mu * PAPER_YAW_FRACTION * self.thrust_max()
+    }
+
+    /// The largest magnitude of each axis of `[T, L, M, N]` the rotors can produce, one axis
+    /// at a time: `T_max`, `√3 μ l Δ`, `2 μ l Δ`, `3 κ Δ` with `Δ = ω_max² − ω_min²`
+    /// (eq. 6). The scale of the limit flags' tolerance ([`LIMIT_TOLERANCE`]).
+    pub fn axis_reach(&self) -> [f64; 4] {
+        let (lo, hi) = self.omega_sq_bounds();
+        let span = hi - lo;
+        [
+            self.thrust_max(),
+            SQRT_3 * self.mu * self.arm * span,
+            2.0 * self.mu * self.arm * span,
+            3.0 * self.kappa * span,
+        ]
     }
 
     /// The allocation matrix `A` (4 × 6) of the conventions: `v = A Ω`, eq. (6).

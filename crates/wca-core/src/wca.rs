@@ -1,6 +1,6 @@
 use core::str::FromStr;
 
-use crate::allocator::{Allocation, Allocator, Decision, Kernel};
+use crate::allocator::{limit_masks, limit_tolerances, Allocation, Allocator, Decision, Kernel};
 use crate::attainable::{alpha, beta, ThrustEnvelope};
 use crate::batch::BatchOutput;
 use crate::dispatch;
@@ -55,7 +55,8 @@ pub struct WcaPlan {
     pub weights: [f64; 3],
     /// `[T, L, M, N]` after thrust clamping, torque scaling and yaw limiting.
     pub command: [f64; 4],
-    /// Whether any of the three reductions changed the command.
+    /// Whether any of the three reductions changed the command by more than the limit
+    /// flags' tolerance: the `saturated` of [`Allocation`].
     pub reduced: bool,
 }
 
@@ -68,6 +69,7 @@ pub struct Wca {
     inverse: WeightedInverse,
     bounds: (f64, f64),
     inv_arm: f64,
+    tolerances: [f64; 4],
 }
 
 impl Wca {
@@ -80,6 +82,7 @@ impl Wca {
             inverse: WeightedInverse::new(&hexa),
             bounds: hexa.omega_sq_bounds(),
             inv_arm: 1.0 / hexa.arm(),
+            tolerances: limit_tolerances(&hexa),
         })
     }
 
@@ -95,18 +98,18 @@ impl Wca {
 
     /// Weights and produced command for a finite `command`, before mixing.
     pub fn plan(&self, command: [f64; 4]) -> WcaPlan {
-        let (weights, produced, reduced) = self.weigh(command);
+        let (weights, produced) = self.weigh(command);
+        let masks = limit_masks(&self.tolerances, command, produced);
         WcaPlan {
             weights,
             command: produced,
-            reduced: reduced != 0.0,
+            reduced: masks.iter().any(|&m| m != 0.0),
         }
     }
 
-    /// The method for one command or one per lane: weights, the command produced, and `1`
-    /// where it was reduced.
+    /// The method for one command or one per lane: weights and the command produced.
     #[inline(always)]
-    fn weigh<R: Real>(&self, command: [R; 4]) -> ([R; 3], [R; 4], R) {
+    fn weigh<R: Real>(&self, command: [R; 4]) -> ([R; 3], [R; 4]) {
         let [thrust_req, roll_req, pitch_req, yaw_req] = command;
         let env = &self.envelope;
         let (zero, one) = (R::splat(0.0), R::splat(1.0));
@@ -157,32 +160,29 @@ impl Wca {
                 interpolated_weights(true_norm.min(wca_radius), wca_radius, cca_radius, edge)
             }
         };
-        let outside = R::if_le(true_norm, wca_radius, zero, one);
-        // Reduced: torque scaled, thrust clamped or yaw limited.
-        let changed = |a: R, b: R| R::if_lt((a - b).abs(), R::splat(f64::MIN_POSITIVE), zero, one);
-        let reduced = outside
-            .max(changed(thrust, thrust_req))
-            .max(changed(yaw, yaw_req));
-        (weights, [thrust, roll, pitch, yaw], reduced)
+        (weights, [thrust, roll, pitch, yaw])
     }
 }
 
 impl Kernel for Wca {
     // Eq. (20) keeps Ω within bounds by construction: the final clip only removes rounding.
-    const REPORTS_CLIPPING: bool = false;
+    const PRODUCED_IS_DELIVERED: bool = true;
     fn mixer(&self) -> &WeightedInverse {
         &self.inverse
     }
     fn bounds(&self) -> (f64, f64) {
         self.bounds
     }
+    fn tolerances(&self) -> &[f64; 4] {
+        &self.tolerances
+    }
     #[inline(always)]
     fn decide<R: Real>(&self, command: [R; 4]) -> Decision<R> {
-        let (weights, produced, reduced) = self.weigh(command);
+        let (weights, produced) = self.weigh(command);
         Decision {
             weights,
             omega_sq: self.inverse.omega_sq(weights, produced),
-            reduced,
+            produced,
         }
     }
 }

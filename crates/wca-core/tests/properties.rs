@@ -187,6 +187,7 @@ fn batch_equals_single_calls_and_rejects_non_finite_rows() {
         achieved: Some(&mut a),
         weights: Some(&mut w),
         saturated: Some(&mut s),
+        ..Default::default()
     };
     wca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -203,6 +204,7 @@ fn batch_equals_single_calls_and_rejects_non_finite_rows() {
         achieved: Some(&mut a[..2]),
         weights: Some(&mut w[..2]),
         saturated: Some(&mut s[..2]),
+        ..Default::default()
     };
     assert_eq!(
         wca.allocate_batch(&bad, out),
@@ -269,6 +271,7 @@ fn lane_batches_equal_single_calls() {
         achieved: Some(&mut a),
         weights: Some(&mut w),
         saturated: Some(&mut s),
+        ..Default::default()
     };
     wca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -286,6 +289,7 @@ fn lane_batches_equal_single_calls() {
         achieved: Some(&mut a),
         weights: Some(&mut w),
         saturated: Some(&mut s),
+        ..Default::default()
     };
     cca.allocate_batch(&commands, out).unwrap();
     for (i, c) in commands.iter().enumerate() {
@@ -323,6 +327,7 @@ fn parallel_batches_equal_sequential_ones() {
             achieved: Some(&mut a1),
             weights: Some(&mut w1),
             saturated: Some(&mut s1),
+            ..Default::default()
         },
     )
     .unwrap();
@@ -335,6 +340,7 @@ fn parallel_batches_equal_sequential_ones() {
             achieved: Some(&mut a2),
             weights: Some(&mut w2),
             saturated: Some(&mut s2),
+            ..Default::default()
         },
         333,
     )
@@ -352,6 +358,7 @@ fn parallel_batches_equal_sequential_ones() {
             achieved: Some(&mut a),
             weights: Some(&mut w),
             saturated: Some(&mut s),
+            ..Default::default()
         },
         333,
     );

@@ -44,10 +44,6 @@ from alloc.sim.rigid_body import ACT, QUAT, Vec3, quaternion_to_euler, rk4_step,
 from alloc.sim.tilt import TiltPlant, WrenchController
 from alloc.sim.wind import CALM, PAPER_WIND, Gust, Wind
 
-#: WCA's yaw reserve: the paper reserves γ = 5 % "of the total thrust" for yaw; we read it
-#: as T_N = γ T_max, hence N_max = (κ/μ) γ T_max (0.0552 N·m on the Table 1 vehicle).
-YAW_RESERVE_FRACTION = 0.05
-
 HOVER_ALTITUDE = 10.0
 GUST = Gust((5.0, 3.0, 0.0), 20.0, 23.0)
 
@@ -70,8 +66,10 @@ class SimResult:
     metrics: dict[str, Any] = field(default_factory=dict)
 
 
-def wca_yaw_reserve(hexa: alloc.Hexacopter, fraction: float = YAW_RESERVE_FRACTION) -> float:
-    return hexa.kappa / hexa.mu * fraction * hexa.thrust_max
+def wca_yaw_reserve(hexa: alloc.Hexacopter) -> float:
+    """WCA's yaw reserve in the scenarios, N·m: the paper's (`hexa.paper_yaw_reserve`, the
+    default of `alloc.WCA`; docs/conventions.md, "The simulator's 5 %")."""
+    return hexa.paper_yaw_reserve
 
 
 def _allocator_object(obj: Any) -> tuple[str, Any]:
