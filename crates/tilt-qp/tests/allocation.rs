@@ -380,3 +380,32 @@ fn results_of_any_size_are_filled() {
         assert_eq!(out.status, TiltStatus::Solved);
     }
 }
+
+#[test]
+fn results_explain_which_limit_acted_and_reset_forgets() {
+    let hover = [0.0, 0.0, 4.905, 0.0, 0.0, 0.0];
+    let beyond = [0.0, 0.0, 200.0, 0.0, 0.0, 0.0];
+    let settings = TiltSettings::default().with_smoothing(1.0);
+    let mut qp = TiltAllocator::new(paper(), settings.clone()).unwrap();
+    let r = qp.allocate(&hover).unwrap();
+    assert!(!r.saturated && r.wrench_error < 1e-6);
+    assert!(!r.speed_bound.iter().any(|&b| b) && !r.tilt_bound.iter().any(|&b| b));
+    let r = qp.allocate(&beyond).unwrap();
+    let flags = (
+        r.thrust_limited,
+        r.torque_limited,
+        r.yaw_limited,
+        r.saturated,
+    );
+    assert_eq!(flags, (true, false, false, true));
+    assert!(r.speed_bound.iter().all(|&b| b));
+    // |W (Γx − u)|: only f_z is missed, with weight 1.
+    assert!((r.wrench_error - (200.0 - r.achieved[2])).abs() < 1e-9 * 200.0);
+    qp.reset();
+    let again = qp.allocate(&hover).unwrap();
+    let fresh = TiltAllocator::new(paper(), settings)
+        .unwrap()
+        .allocate(&hover)
+        .unwrap();
+    assert_eq!(again, fresh);
+}
