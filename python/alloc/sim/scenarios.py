@@ -71,15 +71,18 @@ class SimResult:
     metrics: dict[str, Any] = field(default_factory=dict)
 
 
-def wca_yaw_reserve(hexa: alloc.Hexacopter, fraction: float = YAW_RESERVE_FRACTION) -> float:
-    return hexa.kappa / hexa.mu * fraction * hexa.thrust_max
+def wca_yaw_reserve(hexa: alloc.Hexacopter) -> float:
+    """WCA's yaw reserve in the scenarios, N·m: the paper's (`hexa.paper_yaw_reserve`, the
+    default of `alloc.WCA`; docs/conventions.md, "The simulator's 5 %")."""
+    return hexa.paper_yaw_reserve
 
 
 def yaw_reserve(hexa: alloc.Hexacopter, reading: str, fraction: float, mass: float) -> float:
     """WCA's yaw reserve N_max (N·m) under one reading of the paper's γ (see
     `overrides.YAW_RESERVE_READINGS`)."""
     if reading == "max-thrust":
-        return wca_yaw_reserve(hexa, fraction)
+        # The paper's reading (`hexa.paper_yaw_reserve`, at γ = 5 %) is linear in γ.
+        return hexa.paper_yaw_reserve * (fraction / YAW_RESERVE_FRACTION)
     if reading == "hover-thrust":
         return hexa.kappa / hexa.mu * fraction * mass * GRAVITY
     return fraction * hexa.yaw_torque_max
