@@ -250,7 +250,8 @@ impl Px4<'_> {
             return;
         };
         let gain = self.gain(vector, max);
-        if increase_only && gain < 0.0 {
+        // Nothing saturated (gain 0): both steps would add 0, so skip them.
+        if gain == 0.0 || (increase_only && gain < 0.0) {
             return;
         }
         self.add(gain, vector);
