@@ -5,7 +5,7 @@ drawn with `alloc.plotstyle`, so a short run can be drawn and inspected by the t
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -13,6 +13,11 @@ import alloc
 from alloc import plotstyle as ps
 from alloc.sim.hexacopter import YAW_GAINS
 from alloc.sim.scenarios import FAILURE_TIME, GUST, HEXA_SCENARIOS, SimResult
+
+# The failure scenarios' default gust (the figures show default runs).
+GUST_START = float(cast(float, GUST["gust_start"]))
+GUST_END = GUST_START + float(cast(float, GUST["gust_duration"]))
+GUST_VELOCITY = tuple(float(v) for v in cast("tuple[float, ...]", GUST["gust_velocity"]))
 
 Results = dict[tuple[str, str], SimResult]
 HEXA = ("cca", "wca")
@@ -174,7 +179,7 @@ def failures(results: Results) -> Any:
                 )
             _crash(ax, r, err[:, 2])
             ps.mark(ax, "failure", FAILURE_TIME, text=f"motor {rotors} stops ({FAILURE_TIME:g} s)")
-            ps.mark(ax, "gust", GUST.start, GUST.end, text="gust (5, 3, 0) m/s")
+            ps.mark(ax, "gust", GUST_START, GUST_END, text=f"gust {GUST_VELOCITY} m/s")
             what = (
                 f"crashes at {r.metrics['crash_time']:.1f} s ({r.metrics['crash_reason']})"
                 if r.metrics["crashed"]
@@ -189,7 +194,7 @@ def failures(results: Results) -> Any:
     return ps.finish(
         fig,
         f"motor failures at {FAILURE_TIME:g} s (unknown to the allocator), gust"
-        f" {GUST.start:g}–{GUST.end:g} s; hover at 10 m, NED",
+        f" {GUST_START:g}–{GUST_END:g} s; hover at 10 m, NED",
     )
 
 
