@@ -54,6 +54,22 @@ impl ThrustEnvelope {
         self.yaw_max
     }
 
+    /// The command with its thrust clamped to `[T̄_min, T̄_max]` and its yaw torque limited
+    /// to `|N| ≤ N_max` (Section VI), and `1` where either changed it (`0` otherwise).
+    /// Roll and pitch pass unchanged.
+    #[inline(always)]
+    pub(crate) fn clamp<R: Real>(&self, command: [R; 4]) -> ([R; 4], R) {
+        let [thrust_req, roll, pitch, yaw_req] = command;
+        let thrust = thrust_req
+            .max(R::splat(self.thrust_min))
+            .min(R::splat(self.thrust_max));
+        let yaw = yaw_req
+            .max(R::splat(-self.yaw_max))
+            .min(R::splat(self.yaw_max));
+        let reduced = changed(thrust, thrust_req).max(changed(yaw, yaw_req));
+        ([thrust, roll, pitch, yaw], reduced)
+    }
+
     /// The normalised thrust variables `(e, E) = (T̄_min/(3T), T̄_max/(3T))`, eq. (23).
     #[inline(always)]
     pub fn normalized(&self, thrust: f64) -> (f64, f64) {
@@ -69,6 +85,13 @@ impl ThrustEnvelope {
             R::splat(self.thrust_max) * inv,
         )
     }
+}
+
+/// `1` where `a` and `b` differ, `0` where they are equal.
+#[inline(always)]
+pub(crate) fn changed<R: Real>(a: R, b: R) -> R {
+    let (zero, one) = (R::splat(0.0), R::splat(1.0));
+    R::if_lt((a - b).abs(), R::splat(f64::MIN_POSITIVE), zero, one)
 }
 
 /// `α = min(1 − 3e, E − e, 3E − 1)`, eq. (40): the WCA hexagon's size.

@@ -1,13 +1,14 @@
 //! Control allocation for planar hexacopters.
 //!
-//! Two allocators behind one [`Allocator`] interface:
+//! Three allocators behind one [`Allocator`] interface:
 //!
 //! - [`Cca`], the classical allocator: the Moore–Penrose pseudo-inverse of the allocation
 //!   matrix (eq. 9 of Ducard & Hua, *WCA: A New Efficient Nonlinear Adaptive Control
 //!   Allocation for Planar Hexacopters*, IEEE Access 2023), then clipping;
 //! - [`Wca`], the paper's weighted pseudo-inverse whose three weights follow closed-form
 //!   laws, so every producible roll/pitch torque is reached, thrust comes first, and no
-//!   rotor limit is ever exceeded, with no online optimisation.
+//!   rotor limit is ever exceeded, with no online optimisation;
+//! - [`ClampedCca`], the ablation between them: CCA behind WCA's thrust clamp and yaw limit.
 //!
 //! Signs and orderings follow the project's `conventions.md`: `v = [T, L, M, N]`,
 //! `Ω = [ω1², …, ω6²]`, `v = A Ω`.
@@ -30,6 +31,7 @@ mod allocator;
 mod attainable;
 mod batch;
 mod cca;
+mod clamped_cca;
 mod dispatch;
 mod error;
 mod math;
@@ -45,6 +47,7 @@ pub use allocator::{Allocation, Allocator};
 pub use attainable::{reachable, Reachable, ThrustEnvelope};
 pub use batch::{check_commands, BatchOutput};
 pub use cca::Cca;
+pub use clamped_cca::ClampedCca;
 pub use error::AllocError;
 pub use mixer::WeightedInverse;
 #[cfg(feature = "rayon")]

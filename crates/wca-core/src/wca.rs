@@ -107,16 +107,10 @@ impl Wca {
     /// where it was reduced.
     #[inline(always)]
     fn weigh<R: Real>(&self, command: [R; 4]) -> ([R; 3], [R; 4], R) {
-        let [thrust_req, roll_req, pitch_req, yaw_req] = command;
         let env = &self.envelope;
         let (zero, one) = (R::splat(0.0), R::splat(1.0));
         // Thrust first and the yaw reserve (Section VI).
-        let thrust = thrust_req
-            .max(R::splat(env.thrust_min()))
-            .min(R::splat(env.thrust_max()));
-        let yaw = yaw_req
-            .max(R::splat(-env.yaw_max()))
-            .min(R::splat(env.yaw_max()));
+        let ([thrust, roll_req, pitch_req, yaw], clamped) = env.clamp(command);
         let inv_thrust = one / thrust;
         let (e, big_e) = env.normalized_inverse(inv_thrust);
         let wca_radius = R::splat(1.5) * alpha(e, big_e).max(zero);
@@ -159,10 +153,7 @@ impl Wca {
         };
         let outside = R::if_le(true_norm, wca_radius, zero, one);
         // Reduced: torque scaled, thrust clamped or yaw limited.
-        let changed = |a: R, b: R| R::if_lt((a - b).abs(), R::splat(f64::MIN_POSITIVE), zero, one);
-        let reduced = outside
-            .max(changed(thrust, thrust_req))
-            .max(changed(yaw, yaw_req));
+        let reduced = outside.max(clamped);
         (weights, [thrust, roll, pitch, yaw], reduced)
     }
 }
