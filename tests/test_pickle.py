@@ -32,6 +32,7 @@ ROTOR = alloc.Rotor([0.25, 0.0, 0.0], **ROTOR_LIMITS)
 ALLOCATORS = [
     lambda: alloc.WCA(HEXA, yaw_reserve=0.05, mode="edge"),
     lambda: alloc.CCA(HEXA),
+    lambda: alloc.ClampedCCA(HEXA, yaw_reserve=0.05),
     lambda: alloc.TiltAllocator(
         VEH,
         "polytope",

@@ -14,6 +14,7 @@ __all__ = [
     "AllocError",
     "Allocation",
     "BatchAllocation",
+    "ClampedCCA",
     "Hexacopter",
     "InvalidInputError",
     "InvalidParameterError",
@@ -197,6 +198,34 @@ class CCA:
         overwritten in place and it is returned, so repeated batches allocate nothing;
         `fields` limits the outputs computed (the others are None)."""
     def __getnewargs__(self) -> tuple[Hexacopter]: ...
+
+@final
+class ClampedCCA:
+    """CCA behind WCA's thrust clamp and yaw limit: the ablation of WCA's weight laws."""
+
+    def __new__(cls, vehicle: Hexacopter, yaw_reserve: float | None = 0.0) -> ClampedCCA: ...
+    @property
+    def vehicle(self) -> Hexacopter: ...
+    @property
+    def yaw_reserve(self) -> float:
+        """`N_max`, N·m."""
+    @property
+    def thrust_min(self) -> float:
+        """`T̄_min`, N."""
+    @property
+    def thrust_max(self) -> float:
+        """`T̄_max`, N."""
+    def allocate(self, command: _ArrayLike) -> Allocation: ...
+    def allocate_batch(
+        self,
+        commands: _ArrayLike,
+        out: BatchAllocation | None = None,
+        fields: Sequence[_Field] | None = None,
+    ) -> BatchAllocation:
+        """One row per command; with `out` (a result of as many rows) its arrays are
+        overwritten in place and it is returned, so repeated batches allocate nothing;
+        `fields` limits the outputs computed (the others are None)."""
+    def __getnewargs_ex__(self) -> tuple[tuple[Hexacopter], dict[str, object]]: ...
 
 @final
 class Reachable:

@@ -1,9 +1,11 @@
-//! Planar hexacopter: `Hexacopter`, `WCA`, `CCA`, their results and `reachable`.
+//! Planar hexacopter: `Hexacopter`, `WCA`, `CCA`, `ClampedCCA`, their results and `reachable`.
 
 use numpy::{PyArray1, PyArray2, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use wca_core::{Allocation, Allocator, Cca, Hexacopter, Reachable, Wca, WcaMode, WcaPlan};
+use wca_core::{
+    Allocation, Allocator, Cca, ClampedCca, Hexacopter, Reachable, Wca, WcaMode, WcaPlan,
+};
 
 use crate::args::{choice, command, instance, real, real_or};
 use crate::batch::{allocate_batch, PyBatchAllocation};
@@ -376,6 +378,40 @@ impl PyWca {
     }
 }
 
+/// The `#[pymethods]` of a pseudo-inverse allocator class (CCA and its clamped ablation):
+/// `vehicle`, `allocate`, `allocate_batch` and `__repr__` shared, then the class's own.
+macro_rules! pseudo_inverse_methods {
+    ($class:ident, $label:literal, { $($own:tt)* }) => {
+        #[pymethods]
+        impl $class {
+            /// The Hexacopter allocated for.
+            #[getter]
+            fn vehicle(&self) -> PyHexacopter {
+                PyHexacopter(*self.0.vehicle())
+            }
+            /// Allocates one command [T, L, M, N]: an Allocation; `saturated` when the command
+            /// was reduced or a rotor speed clipped.
+            fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
+                allocate_one(&self.0, command)
+            }
+            /// Allocates every row of `commands` (shape (k, 4)), as WCA.allocate_batch.
+            #[pyo3(signature = (commands, out = None, fields = None))]
+            fn allocate_batch(
+                &self,
+                commands: &Bound<'_, PyAny>,
+                out: Option<&Bound<'_, PyAny>>,
+                fields: Option<&Bound<'_, PyAny>>,
+            ) -> Result<Py<PyBatchAllocation>> {
+                allocate_batch(&self.0, commands, out, fields)
+            }
+            fn __repr__(&self) -> String {
+                format!(concat!($label, "({}{})"), self.vehicle().__repr__(), self.repr_settings())
+            }
+            $($own)*
+        }
+    };
+}
+
 /// CCA, the classical allocator: Ω = A⁺ v (eqs. 9–10), then clipped to [ω_min², ω_max²]
 /// (Section III-G). Immutable and thread-safe like WCA. Picklable.
 ///
@@ -385,40 +421,75 @@ impl PyWca {
 #[pyclass(frozen, name = "CCA", module = "alloc._alloc")]
 pub(crate) struct PyCca(Cca);
 
-#[pymethods]
 impl PyCca {
+    fn repr_settings(&self) -> String {
+        String::new()
+    }
+}
+
+pseudo_inverse_methods!(PyCca, "CCA", {
     #[new]
     fn new(vehicle: &Bound<'_, PyAny>) -> Result<Self> {
         let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
         Ok(Self(Cca::new(hexa.get().0)))
     }
-    /// The Hexacopter allocated for.
-    #[getter]
-    fn vehicle(&self) -> PyHexacopter {
-        PyHexacopter(*self.0.vehicle())
-    }
-    /// Allocates one command [T, L, M, N]: an Allocation; `saturated` when a rotor speed was
-    /// clipped.
-    fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyAllocation> {
-        allocate_one(&self.0, command)
-    }
-    /// Allocates every row of `commands` (shape (k, 4)), as WCA.allocate_batch.
-    #[pyo3(signature = (commands, out = None, fields = None))]
-    fn allocate_batch(
-        &self,
-        commands: &Bound<'_, PyAny>,
-        out: Option<&Bound<'_, PyAny>>,
-        fields: Option<&Bound<'_, PyAny>>,
-    ) -> Result<Py<PyBatchAllocation>> {
-        allocate_batch(&self.0, commands, out, fields)
-    }
     fn __getnewargs__(&self) -> (PyHexacopter,) {
         (self.vehicle(),)
     }
-    fn __repr__(&self) -> String {
-        format!("CCA({})", self.vehicle().__repr__())
+});
+
+/// ClampedCCA, the ablation of WCA's weight laws: WCA's thrust clamp to [T̄_min, T̄_max] and
+/// yaw limit |N| ≤ yaw_reserve (Section VI), then CCA's Ω = A⁺ v clipped to the rotor limits.
+/// Inside the CCA hexagon it equals WCA (whose weights are 1/3 there); beyond it, what
+/// differs from WCA is what the weight laws contribute. yaw_reserve is validated as for WCA.
+/// Immutable and thread-safe. Picklable.
+///
+/// >>> c = ClampedCCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
+/// >>> r = c.allocate([100.0, 0.0, 0.0, 1.0])
+/// >>> bool(r.saturated), round(float(r.achieved[0]), 3) == round(c.thrust_max, 3)
+/// (True, True)
+#[pyclass(frozen, name = "ClampedCCA", module = "alloc._alloc")]
+pub(crate) struct PyClampedCca(ClampedCca);
+
+impl PyClampedCca {
+    fn repr_settings(&self) -> String {
+        format!(", yaw_reserve={:?}", self.yaw_reserve())
     }
 }
+
+pseudo_inverse_methods!(PyClampedCca, "ClampedCCA", {
+    #[new]
+    #[pyo3(signature = (vehicle, yaw_reserve = None),
+           text_signature = "(vehicle, yaw_reserve=0.0)")]
+    fn new(vehicle: &Bound<'_, PyAny>, yaw_reserve: Option<&Bound<'_, PyAny>>) -> Result<Self> {
+        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
+        let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
+        Ok(Self(ClampedCca::new(hexa.get().0, yaw_reserve)?))
+    }
+    /// N_max, N·m: the largest |N| requested of the pseudo-inverse.
+    #[getter]
+    fn yaw_reserve(&self) -> f64 {
+        self.0.envelope().yaw_max()
+    }
+    /// T̄_min = T_min + T_N, N: the least thrust requested of the pseudo-inverse.
+    #[getter]
+    fn thrust_min(&self) -> f64 {
+        self.0.envelope().thrust_min()
+    }
+    /// T̄_max = T_max − T_N, N: the most thrust requested of the pseudo-inverse.
+    #[getter]
+    fn thrust_max(&self) -> f64 {
+        self.0.envelope().thrust_max()
+    }
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("yaw_reserve", self.yaw_reserve())?;
+        Ok((PyTuple::new(py, [self.vehicle()])?, kwargs))
+    }
+});
 
 /// The WCA- and CCA-reachable (L, M) sets at one thrust (Sections IV–VI): in normalised
 /// torques both are the flat-topped hexagon max(2|M̄|, √3|L̄| + |M̄|) ≤ r, with r = 3α/2 for
@@ -561,6 +632,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyHexacopter>()?;
     m.add_class::<PyWca>()?;
     m.add_class::<PyCca>()?;
+    m.add_class::<PyClampedCca>()?;
     m.add_class::<PyAllocation>()?;
     m.add_class::<PyWcaPlan>()?;
     m.add_class::<PyReachable>()?;

@@ -93,16 +93,20 @@ def _allocator_object(obj: Any) -> tuple[str, Any]:
     return type(obj).__name__, obj
 
 
+#: The allocators built by name with WCA's envelope (thrust clamp and yaw reserve).
+RESERVED: dict[str, Callable[..., Any]] = {"wca": alloc.WCA, "clamped-cca": alloc.ClampedCCA}
+
+
 def _hexa_allocator(name: Any, hexa: alloc.Hexacopter, o: dict[str, Any]) -> tuple[str, Any]:
     if not isinstance(name, str):
         return _allocator_object(name)
-    if name == "wca":
-        reserve = yaw_reserve(hexa, o["yaw_reserve_reading"], o["yaw_reserve_fraction"], o["mass"])
-        return name, alloc.WCA(hexa, yaw_reserve=reserve)
     if name == "cca":
         return name, alloc.CCA(hexa)
+    if name in RESERVED:
+        reserve = yaw_reserve(hexa, o["yaw_reserve_reading"], o["yaw_reserve_fraction"], o["mass"])
+        return name, RESERVED[name](hexa, yaw_reserve=reserve)
     raise alloc.InvalidParameterError(
-        f'hexacopter allocator must be "wca", "cca" or an object, got {name!r}'
+        f'hexacopter allocator must be "wca", "cca", "clamped-cca" or an object, got {name!r}'
     )
 
 
@@ -361,7 +365,8 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
     """Runs scenario `name` (see `SCENARIOS`) and returns its time series and `metrics`
     (`altitude_rmse`, `position_rmse`, `yaw_rmse`, `crashed`, …).
 
-    `allocator`: for the hexacopter `"wca"` (default) or `"cca"`, for `tilt-pose`
+    `allocator`: for the hexacopter `"wca"` (default), `"cca"` or `"clamped-cca"` (CCA
+    behind WCA's thrust clamp and yaw limit, the same yaw reserve), for `tilt-pose`
     `"proposed"` (default), `"relaxed"` or `"pseudo-inverse"`, or any object with an
     `allocate` method returning what the module docstring says: `omega` (rad/s, within the
     speed limits) and `achieved`, then `saturated` on the hexacopter, or `tilt`, `status`
@@ -375,8 +380,8 @@ def run_scenario(name: str, allocator: Any = None, **overrides: Any) -> SimResul
     `velocity_gain`, `velocity_integral_gain`, `attitude_gain`, `rate_gain`, `max_speed`
     (m/s), `max_tilt` (rad), `drag_linear` (N·s/m), `drag_quadratic` (N·s²/m²),
     `failures` (rotor numbers 1–6, failing at `failure_time` s, or `Failure` objects),
-    `yaw_steps` (bool), `yaw_reserve_reading` and `yaw_reserve_fraction` (allocator
-    `"wca"` only), the wind as `wind_amplitude` (m/s), `wind_frequency` (Hz) and
+    `yaw_steps` (bool), `yaw_reserve_reading` and `yaw_reserve_fraction` (allocators
+    `"wca"` and `"clamped-cca"` only), the wind as `wind_amplitude` (m/s), `wind_frequency` (Hz) and
     `wind_start` (s) (a number or one value per phase, eq. 50), `gust_velocity` (m/s,
     NED), `gust_start`, `gust_duration` (s) and `gust_shape` (`"step"`, `"1-cosine"`), or
     all of it as one `wind` object; for `tilt-pose` `position_gain`, `velocity_gain`,
@@ -404,9 +409,10 @@ def prepare(name: str, allocator: Any, overrides: dict[str, Any]) -> tuple[Any, 
     o = ov.resolve(name, name in HEXA_SCENARIOS, settings, overrides)
     allocator = default if allocator is None else allocator
     given = [k for k in ov.YAW_RESERVE if k in overrides]
-    if given and not (isinstance(allocator, str) and allocator == "wca"):
+    if given and not (isinstance(allocator, str) and allocator in RESERVED):
         raise alloc.InvalidParameterError(
-            f'{", ".join(given)} shape the allocator built by name "wca", not {allocator!r}'
+            f'{", ".join(given)} shape the allocator built by name "wca" (or "clamped-cca"),'
+            f" not {allocator!r}"
         )
     return allocator, o
 
