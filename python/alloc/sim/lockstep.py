@@ -28,7 +28,7 @@ from alloc.sim.rigid_body import ACT, quaternion_to_euler, rk4_step
 from alloc.sim.wind import WindBank
 
 #: Allocators whose `allocate_batch` is used (anything else is called row by row).
-BATCH_ALLOCATORS = (alloc.WCA, alloc.CCA)
+BATCH_ALLOCATORS = (alloc.WCA, alloc.CCA, alloc.ClampedCCA)
 
 
 def sweep(

@@ -299,12 +299,29 @@ def figures(results: dict[tuple[str, str], SimResult], out: Path) -> list[str]:
     return names
 
 
+def rotorpy_section(results: dict[tuple[str, str], SimResult], quick: bool) -> str:
+    """The wind claim in RotorPy beside ours, or why it was not run."""
+    try:
+        from alloc.sim import rotorpy  # noqa: F401 (the optional extra, checked here)
+    except ImportError as e:
+        return f"Not run: {e}."
+    from alloc.sim import rotorpy_check
+
+    ours = {a: r.metrics["altitude_rmse"] for (s, a), r in results.items() if s == "wind"}
+    return rotorpy_check.markdown(rotorpy_check.run(quick), ours)
+
+
 def reproduce(out: str = "out", quick: bool = False) -> Path:
+    from alloc.sim import map_report
+
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     results = run_all(quick)
     pictures = figures(results, folder)
+    map_text, _ = map_report.section(folder, quick)
+    pictures.append("reproduction_map.png")
+    rotorpy_text = rotorpy_section(results, quick)
     mode = (
         "quick smoke run (6–9 s, 2 ms steps: numbers are not the full run's)"
         if quick
@@ -323,6 +340,14 @@ def reproduce(out: str = "out", quick: bool = False) -> Path:
         "## Claims",
         "",
         claims(results),
+        "",
+        "## Reproduction map",
+        "",
+        map_text,
+        "",
+        "## The wind claim in RotorPy",
+        "",
+        rotorpy_text,
         "",
         "## Metrics",
         "",

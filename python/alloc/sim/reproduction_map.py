@@ -140,9 +140,9 @@ SPACE: tuple[Parameter, ...] = (
     ),
     Parameter(
         "sensor_delay",
-        levels=(0.0, 0.004, 0.008, 0.02),
+        levels=(0.0, 0.012),
         unit="s",
-        why="[0] estimator/sensor latency: none to 20 ms (whole steps of 4 ms)",
+        why="[0] sensor latency, none or 12 ms (each delay is a lockstep group of its own)",
     ),
 )
 TUNED_YAW = (3.0, 6.0)
