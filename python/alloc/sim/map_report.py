@@ -154,7 +154,7 @@ QUICK_MAP: dict[str, Any] = {
     "common": {"dt": 4e-3, "record_every": 5},
     "durations": {"wind": 20.0, "yaw-tuned": 20.0, "failure-1": 25.0},
 }
-FULL_MAP: dict[str, Any] = {"n": 24, "common": {"dt": 2e-3, "record_every": 5}, "durations": None}
+FULL_MAP: dict[str, Any] = {"n": 12, "common": {"dt": 4e-3, "record_every": 5}, "durations": None}
 SEED = 20230917
 
 

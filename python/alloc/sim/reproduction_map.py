@@ -2,8 +2,9 @@
 parameters the paper leaves unstated, sampled by a Latin hypercube with a fixed seed.
 
 For each point every run a claim needs is flown with CCA, WCA and the ablation
-`"clamped-cca"` (CCA behind WCA's thrust clamp and yaw limit), each scenario's points in
-lockstep through `alloc.sim.sweep`. The map reports, per claim, the fraction of the space
+`"clamped-cca"` (CCA behind WCA's thrust clamp and yaw limit), all points of a scenario
+and allocator in lockstep through `alloc.sim.sweep` (the groups spread over an executor's
+workers). The map reports, per claim, the fraction of the space
 where it holds (with WCA, and with the ablation in WCA's place), which parameters decide it
 (the largest difference in that fraction between the lower and upper half of a range, or
 between the levels of a choice), and one plot.
@@ -22,7 +23,7 @@ import numpy as np
 
 from alloc import sim
 from alloc.sim.claims import CLAIMS, RUNS, Claim, Verdict
-from alloc.sim.scenarios import SimResult, run_scenario
+from alloc.sim.scenarios import SimResult
 
 ALLOCATORS = ("cca", "wca", "clamped-cca")
 SUBJECTS = ("wca", "clamped-cca")
@@ -196,27 +197,11 @@ _DIRECT = (
 )
 
 
-def _one(job: tuple[str, str, dict[str, Any]]) -> SimResult:
-    scenario, allocator, overrides = job
-    return run_scenario(scenario, allocator, **overrides)
-
-
-def run_variants(
-    scenario: str,
-    allocator: str,
-    variants: list[dict[str, Any]],
-    executor: Executor | None,
-    common: dict[str, Any],
+def run_group(
+    scenario: str, allocator: str, variants: list[dict[str, Any]], common: dict[str, Any]
 ) -> list[SimResult]:
-    """`alloc.sim.sweep` where this build has it (lockstep), else one `run_scenario` per
-    variant (on `executor` if given)."""
-    lockstep = getattr(sim, "sweep", None)
-    if lockstep is not None:
-        return list(lockstep(scenario, allocator, variants, executor=executor, **common))
-    jobs = [(scenario, allocator, {**common, **v}) for v in variants]
-    if executor is None:
-        return [_one(j) for j in jobs]
-    return list(executor.map(_one, jobs))
+    """One scenario's variants with one allocator, in lockstep (`alloc.sim.sweep`)."""
+    return list(sim.sweep(scenario, allocator, variants, **common))
 
 
 @dataclass
@@ -257,20 +242,30 @@ def fly(
     scenarios: dict[str, list[str]] = {}
     for key in keys:
         scenarios.setdefault(RUNS[key][0], []).append(key)
+    groups = []
     for scenario, scenario_keys in scenarios.items():
+        settings = dict(common)
+        if durations and scenario in durations:
+            settings["duration"] = durations[scenario]
+        jobs = [(i, k) for i in range(len(points)) for k in scenario_keys]
         for allocator in allocators:
-            start = time.perf_counter()
-            jobs = [(i, k) for i in range(len(points)) for k in scenario_keys]
             variants = [overrides(points[i], k, allocator) for i, k in jobs]
-            settings = dict(common)
-            if durations and scenario in durations:
-                settings["duration"] = durations[scenario]
-            results = run_variants(scenario, allocator, variants, executor, settings)
-            for (i, k), r in zip(jobs, results):
-                runs[i][k, allocator] = r
-            if log:
-                took = time.perf_counter() - start
-                log(f"map: {scenario:<10} {allocator:<12} {len(variants):4d} runs {took:6.1f} s")
+            groups.append((scenario, allocator, jobs, variants, settings))
+    # Whole groups go to the workers (lockstep pays off with many variants per group),
+    # the largest first.
+    groups.sort(key=lambda g: -len(g[3]) * float(g[4].get("duration", 30.0)))
+    start = time.perf_counter()
+    if executor is None:
+        outcomes: Any = (run_group(g[0], g[1], g[3], g[4]) for g in groups)
+    else:
+        futures = [executor.submit(run_group, g[0], g[1], g[3], g[4]) for g in groups]
+        outcomes = (f.result() for f in futures)
+    for (scenario, allocator, jobs, variants, _), results in zip(groups, outcomes):
+        for (i, k), r in zip(jobs, results):
+            runs[i][k, allocator] = r
+        if log:
+            took = time.perf_counter() - start
+            log(f"map: {scenario:<10} {allocator:<12} {len(variants):4d} runs, {took:6.1f} s in")
     return runs
 
 
