@@ -66,3 +66,18 @@ def test_quadrotor_hovers_in_wind_within_bounds(name):
     w = r.rotor_speed
     assert (w >= params["rotor_speed_min"]).all() and (w <= params["rotor_speed_max"]).all()
     assert np.abs(r.position - r.position_ref).max() < 0.5
+
+
+def test_wind_check_report_reads_the_wind_predicate():
+    from alloc.sim import claims, rotorpy_check
+
+    params = rp.hexacopter_params(HEXA.allocation_matrix, HEXA.omega_min, HEXA.omega_max)
+    runs = {
+        name: rp.fly(rotorpy_check.hexa_allocator(name, HEXA), params, duration=0.3, dt=0.01)
+        for name in rotorpy_check.HEXA_ALLOCATORS
+    }
+    text = rotorpy_check.markdown({"hexacopter": runs, "quadrotor": {}}, {"cca": 2.0, "wca": 1.0})
+    verdict = claims.wind({("wind", a): r for a, r in runs.items()}, "wca")
+    assert ("does not hold" in text) == (not verdict.holds)
+    assert "CCA/WCA = 2" in text  # ours, from the altitude RMSEs given
+    assert text.count("| hexacopter |") == 3
