@@ -65,7 +65,7 @@ def test_tiny_map_structure_and_definitions(tiny_map, tmp_path):
         assert {name for name, _, _ in cm.deciders} <= {p.name for p in TINY}
         row = next(line for line in text.splitlines() if line.startswith(f"| {cm.claim.name}:"))
         assert f"| {100 * cm.fraction['wca']:.0f} % |" in row
-    assert map_report.advantage_kept(m.claims[-1], m) is None  # claim 6 is CCA's alone
+    assert map_report.advantage_kept(m.claims[-1], m) == "n/a (CCA only)"  # claim 6
     png = map_report.plot(m, tmp_path / "map.png")
     assert png.stat().st_size > 1000
 

@@ -12,11 +12,12 @@ Definitions (the paper's words, then how we read them):
 1. wind (VII-A1, Figs. 22–23): "the z-position error is reduced by a factor 100" —
    CCA's altitude RMSE at least 10^1.5 ≈ 32 times the subject's (within half a decade of
    100); margin log10(ratio) − 1.5.
-2. yaw-gains (VII-A2, Figs. 25–28): "altitude tracking with WCA is almost insensitive to
-   the tuning" while CCA's "increases when the yaw P or yaw-rate P gains increase" — CCA's
-   altitude RMSE rises slow < tuned < detuned, and the subject's spread over the three is
-   below a tenth of CCA's; margin log10(CCA spread / subject spread) − 1 (−∞ if CCA does
-   not rise).
+2. yaw-gains (VII-A2, Figs. 25–28): CCA's altitude error "increases when the yaw P or
+   yaw-rate P gains increase", while WCA's is "almost insensitive to the tuning ... equal
+   in all tuning cases to the performance obtained with CCA in the slow tuning case" —
+   CCA's altitude RMSE rises slow < tuned ≤ detuned (a crash the largest), and the
+   subject's in every set is at most twice CCA's slow-set RMSE plus 1 mm; margin
+   log10((2 CCA slow + 1 mm) / subject's largest) (−∞ if CCA does not rise).
 3. yaw-tracking (VII-A2, Fig. 29): "yaw-angle tracking is worse with WCA than with CCA" —
    the subject's yaw RMSE above CCA's for every gain set both fly without crashing (and at
    least one); margin the least log10(subject / CCA).
@@ -67,6 +68,8 @@ PAPER_SURVIVES = {
     "cca": (False, False, False),
 }
 WIND_FACTOR = 10**1.5
+#: Altitude RMSE (m) below which two runs are alike whatever their ratio.
+GAIN_FLOOR = 1e-3
 
 Runs = Mapping[tuple[str, str], SimResult]
 
@@ -111,11 +114,11 @@ def wind(runs: Runs, subject: str) -> Verdict:
 def yaw_gains(runs: Runs, subject: str) -> Verdict:
     cca = [altitude(runs[k, "cca"]) for k in GAIN_KEYS]
     ours = [altitude(runs[k, subject]) for k in GAIN_KEYS]
-    rises = cca[0] < cca[1] < cca[2]
-    if not rises or any(math.isinf(x) for x in ours) or math.isinf(cca[1]):
+    # A crash counts as the largest error, so crashing with the tuned and detuned sets rises.
+    rises = cca[0] < cca[1] <= cca[2]
+    if not rises:
         return Verdict(False, -math.inf)
-    cca_spread = cca[2] - cca[0]
-    margin = _log_ratio(cca_spread, max(ours) - min(ours)) - 1.0
+    margin = _log_ratio(2.0 * cca[0] + GAIN_FLOOR, max(ours))
     return Verdict(margin >= 0, margin)
 
 

@@ -15,18 +15,29 @@ from alloc.sim.reproduction_map import ClaimMap, Parameter, ReproductionMap
 DECISIVE = 0.25
 
 
-def advantage_kept(cm: ClaimMap, m: ReproductionMap) -> float | None:
-    """The median, over the points where WCA has a finite edge over CCA, of the ablation's
-    edge divided by WCA's (1: the weight laws add nothing, 0: all of it is theirs)."""
+#: Edges are capped at ±3 (decades, or cases), so that a crash (an infinite edge) counts as
+#: a large finite one; an edge of WCA's below 0.3 (a factor 2) is too small to share out.
+EDGE_CAP = 3.0
+EDGE_MIN = 0.3
+
+
+def advantage_kept(cm: ClaimMap, m: ReproductionMap) -> float | str:
+    """The median, over the points where WCA has an edge over CCA (at least `EDGE_MIN`),
+    of the ablation's edge divided by WCA's, both capped at `EDGE_CAP` (1: the clamp and
+    yaw limit deliver it all, 0: the weight laws do); or why there is none."""
     if cm.claim.advantage is None:
-        return None
+        return "n/a (CCA only)"
     kept = []
     for runs in m.runs:
-        ours = cm.claim.advantage(runs, "wca")
-        ablation = cm.claim.advantage(runs, "clamped-cca")
-        if math.isfinite(ours) and ours != 0 and not math.isnan(ablation):
-            kept.append(max(-1e3, min(1e3, ablation / ours)))
-    return float(np.median(kept)) if kept else None
+        edges = [cm.claim.advantage(runs, s) for s in ("wca", "clamped-cca")]
+        if any(math.isnan(e) for e in edges):
+            continue  # nothing to compare (e.g. no gain set flown by both)
+        ours, ablation = (max(-EDGE_CAP, min(EDGE_CAP, e)) for e in edges)
+        if abs(ours) >= EDGE_MIN:
+            kept.append(ablation / ours)
+    if not kept:
+        return "n/a (WCA's edge under a factor 2 everywhere)"
+    return float(np.median(kept))
 
 
 def _where(cm: ClaimMap) -> str:
@@ -66,14 +77,15 @@ def markdown(m: ReproductionMap, figure: str | None = None) -> str:
         lines.append(
             f"| {cm.claim.name}: {cm.claim.paper} | {_pct(cm.fraction['wca'])} |"
             f" {_pct(cm.fraction['clamped-cca'])} |"
-            f" {'n/a (CCA only)' if kept is None else f'{kept:.2f}'} | {_where(cm)} |"
+            f" {kept if isinstance(kept, str) else f'{kept:.2f}'} | {_where(cm)} |"
         )
     lines += [
         "",
         "'Edge kept': the ablation's edge over CCA divided by WCA's (log10 of the altitude"
         " RMSE ratio; for yaw tracking, of the yaw RMSE ratio; for failures, cases survived"
-        " beyond CCA's): 1 means the clamp and the yaw limit alone deliver WCA's result, 0"
-        " that the weight laws deliver it all.",
+        " beyond CCA's; each capped at ±3, a crash counting as 3), the median over the points"
+        " where WCA's edge is at least a factor 2 (0.3): 1 means the clamp and the yaw limit"
+        " alone deliver WCA's result, 0 that the weight laws deliver it all.",
         "",
         "Parameters (simulator default in brackets):",
         "",
