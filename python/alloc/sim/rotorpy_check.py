@@ -9,18 +9,16 @@ from typing import Any
 
 import alloc
 from alloc.sim import claims
-from alloc.sim.scenarios import SimResult, wca_yaw_reserve
+from alloc.sim.overrides import HEXA_DEFAULTS
+from alloc.sim.scenarios import SimResult, _hexa_allocator
 
 HEXA_ALLOCATORS = ("cca", "wca", "clamped-cca")
 
 
 def hexa_allocator(name: str, hexa: alloc.Hexacopter) -> Any:
-    reserve = wca_yaw_reserve(hexa)
-    return {
-        "cca": lambda: alloc.CCA(hexa),
-        "wca": lambda: alloc.WCA(hexa, yaw_reserve=reserve),
-        "clamped-cca": lambda: alloc.ClampedCCA(hexa, yaw_reserve=reserve),
-    }[name]()
+    """The allocator `run_scenario` builds by `name`, with the simulator's default settings
+    (the same yaw reserve)."""
+    return _hexa_allocator(name, hexa, dict(HEXA_DEFAULTS))[1]
 
 
 def quad_allocators(params: dict[str, Any]) -> dict[str, Any]:
