@@ -54,6 +54,20 @@ impl ThrustEnvelope {
         self.yaw_max
     }
 
+    /// The command with its thrust clamped to `[T̄_min, T̄_max]` and its yaw torque limited
+    /// to `|N| ≤ N_max` (Section VI). Roll and pitch pass unchanged.
+    #[inline(always)]
+    pub(crate) fn clamp<R: Real>(&self, command: [R; 4]) -> [R; 4] {
+        let [thrust_req, roll, pitch, yaw_req] = command;
+        let thrust = thrust_req
+            .max(R::splat(self.thrust_min))
+            .min(R::splat(self.thrust_max));
+        let yaw = yaw_req
+            .max(R::splat(-self.yaw_max))
+            .min(R::splat(self.yaw_max));
+        [thrust, roll, pitch, yaw]
+    }
+
     /// The normalised thrust variables `(e, E) = (T̄_min/(3T), T̄_max/(3T))`, eq. (23).
     #[inline(always)]
     pub fn normalized(&self, thrust: f64) -> (f64, f64) {

@@ -110,16 +110,10 @@ impl Wca {
     /// The method for one command or one per lane: weights and the command produced.
     #[inline(always)]
     fn weigh<R: Real>(&self, command: [R; 4]) -> ([R; 3], [R; 4]) {
-        let [thrust_req, roll_req, pitch_req, yaw_req] = command;
         let env = &self.envelope;
         let (zero, one) = (R::splat(0.0), R::splat(1.0));
         // Thrust first and the yaw reserve (Section VI).
-        let thrust = thrust_req
-            .max(R::splat(env.thrust_min()))
-            .min(R::splat(env.thrust_max()));
-        let yaw = yaw_req
-            .max(R::splat(-env.yaw_max()))
-            .min(R::splat(env.yaw_max()));
+        let [thrust, roll_req, pitch_req, yaw] = env.clamp(command);
         let inv_thrust = one / thrust;
         let (e, big_e) = env.normalized_inverse(inv_thrust);
         let wca_radius = R::splat(1.5) * alpha(e, big_e).max(zero);
