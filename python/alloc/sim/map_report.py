@@ -151,12 +151,9 @@ def plot(m: ReproductionMap, path: Path) -> Path:
 
 
 def _colours() -> dict[str, str]:
-    try:
-        from alloc import plotstyle  # type: ignore[attr-defined]
+    from alloc import plotstyle
 
-        return {"wca": plotstyle.COLOURS["wca"], "clamped-cca": plotstyle.COLOURS["cca"]}
-    except (ImportError, AttributeError, KeyError):
-        return {"wca": "tab:blue", "clamped-cca": "tab:orange"}
+    return {name: plotstyle.colour(name) for name in ("wca", "clamped-cca")}
 
 
 #: The coarse map of `reproduce --quick` (about a minute) and the full one (minutes on two
