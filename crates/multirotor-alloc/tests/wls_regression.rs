@@ -1,0 +1,163 @@
+//! wls-alloc's regression suite reproduced in double precision, with `wls-alloc` itself
+//! (single precision) run alongside as an oracle.
+//!
+//! The 1000 cases (wls-alloc's `tests/regression`, from ActiveSetCtlAlloc's
+//! `test_cases.h`) share one hexacopter `G`, `W_v`, `W_u`, bounds `[0, 1]`, `u_pref = 0`
+//! and a cold start at `u = 0.5`; `tests/data/wls_alloc_cases.txt` holds each command
+//! and the C implementation's solution. wls-alloc's own tests hold its solutions to the C
+//! ones within `1e-4`.
+//!
+//! Tolerances, and why: wls-alloc and the C code run in f32 and stop on an absolute
+//! `1e-4` (`CONSTR_TOL`) both for bound violations and for the sign of the multipliers,
+//! so their answer is the exact optimum only to about `1e-4` in `u ∈ [0, 1]` (and f32
+//! rounding of a system with condition number up to `4·10⁵` adds up to a few `1e-5`).
+//! This crate solves in f64 to a relative `1e-11`, so it is compared with them at
+//! `TOL_U = 1e-4` in `u` (the tolerance wls-alloc holds itself to against C), and must never be worse in cost than their answer (clipped to
+//! the box and evaluated in f64) by more than f32 rounding; its own optimality (KKT, in
+//! f64) is checked tightly.
+#![allow(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used)]
+
+use multirotor_alloc::wls::{WlsProblem, WlsState};
+
+/// wls-alloc's hexacopter `G` (columns per motor: `[T, L, M, N]`), as stored in f32.
+const G: [[f32; 4]; 6] = [
+    [-8.0, -1.169_889_6, 2.026_308_3, 0.05],
+    [-8.0, -2.616_342_8, 2.0e-16, -0.05],
+    [-8.0, -1.255_678_5, -2.174_899, 0.05],
+    [-8.0, 1.223_678, -2.119_472_5, -0.05],
+    [-8.0, 2.234_889, 1.6e-15, 0.05],
+    [-8.0, 1.117_438_7, 1.935_460_6, -0.05],
+];
+const WV: [f32; 4] = [10.0, 31.622_776, 31.622_776, 1.0];
+const WU: [f32; 6] = [
+    1.024_661,
+    1.556_096_4,
+    1.381_781_2,
+    1.452_121,
+    1.0,
+    1.624_316_1,
+];
+const TOL_U: f64 = 1e-4;
+
+struct Case {
+    v: [f64; 4],
+    c_ref: [f64; 6],
+}
+
+fn cases() -> Vec<Case> {
+    let text = include_str!("data/wls_alloc_cases.txt");
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let x: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
+            assert_eq!(x.len(), 11, "{l}");
+            Case {
+                v: [x[0], x[1], x[2], x[3]],
+                c_ref: core::array::from_fn(|i| x[4 + i]),
+            }
+        })
+        .collect()
+}
+
+fn columns() -> Vec<[f64; 4]> {
+    G.iter().map(|c| c.map(f64::from)).collect()
+}
+
+fn ours() -> WlsProblem {
+    WlsProblem::new(
+        &columns(),
+        WV.map(f64::from),
+        &WU.map(f64::from),
+        &[0.0; 6],
+        None,
+        100,
+    )
+    .unwrap()
+}
+
+fn oracle() -> wls_alloc::wls::ControlAllocator<6, 4, 10> {
+    let g = wls_alloc::MatA::<4, 6>::from_fn(|r, c| G[c][r]);
+    let wv = wls_alloc::VecN::<4>::from_column_slice(&WV);
+    let wu = wls_alloc::VecN::<6>::from_column_slice(&WU);
+    wls_alloc::wls::ControlAllocator::new(&g, &wv, wu, 2e-9, 4e5)
+}
+
+/// The WLS cost in f64 for problem `p` (its γ and normalised W_u).
+fn cost(p: &WlsProblem, v: &[f64; 4], u: &[f64]) -> f64 {
+    let cols = columns();
+    let mut total = 0.0;
+    for r in 0..4 {
+        let w: f64 = cols.iter().zip(u).map(|(c, x)| c[r] * x).sum();
+        total += (f64::from(WV[r]) * (w - v[r])).powi(2);
+    }
+    for (w, x) in p.wu().iter().zip(u) {
+        total += (p.gamma() * w * x).powi(2);
+    }
+    total
+}
+
+fn solve_ours(p: &WlsProblem, v: &[f64; 4]) -> [f64; 6] {
+    let mut state = WlsState::cold(&[0.5; 6]);
+    let outcome = p.solve(v, &[0.0; 6], &[1.0; 6], &mut state).unwrap();
+    assert!(outcome.converged, "{v:?}: {outcome:?}");
+    core::array::from_fn(|i| state.u[i])
+}
+
+#[test]
+fn gamma_and_weights_follow_wls_alloc() {
+    let p = ours();
+    let o = oracle();
+    assert!(
+        (p.gamma() - f64::from(o.gamma())).abs() <= 1e-6 * p.gamma(),
+        "{} vs {}",
+        p.gamma(),
+        o.gamma()
+    );
+    let min = p.wu().iter().copied().fold(f64::INFINITY, f64::min);
+    assert!((min - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn every_regression_case_matches_the_c_reference_and_wls_alloc() {
+    let p = ours();
+    let mut o = oracle();
+    let (mut worst_c, mut worst_o) = (0.0_f64, 0.0_f64);
+    let cases = cases();
+    assert_eq!(cases.len(), 1000);
+    for (k, case) in cases.iter().enumerate() {
+        let u = solve_ours(&p, &case.v);
+        o.set_warmstart(&wls_alloc::VecN::<6>::from_element(0.5));
+        let vf = wls_alloc::VecN::<4>::from_column_slice(&case.v.map(|x| x as f32));
+        let stats = o.solve(
+            &vf,
+            &wls_alloc::VecN::<6>::zeros(),
+            &wls_alloc::VecN::<6>::zeros(),
+            &wls_alloc::VecN::<6>::from_element(1.0),
+            100,
+        );
+        assert_eq!(stats.exit_code, wls_alloc::ExitCode::Success, "case {k}");
+        let uo: [f64; 6] = core::array::from_fn(|i| f64::from(o.solution()[i]));
+        for (label, reference, worst) in [
+            ("C", case.c_ref, &mut worst_c),
+            ("wls-alloc", uo, &mut worst_o),
+        ] {
+            let d = u
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            *worst = worst.max(d);
+            assert!(
+                d <= TOL_U,
+                "case {k}: {label} differs by {d:e}: {u:?} vs {reference:?}"
+            );
+            let clipped = reference.map(|x| x.clamp(0.0, 1.0));
+            let (ours_cost, theirs) = (cost(&p, &case.v, &u), cost(&p, &case.v, &clipped));
+            assert!(
+                ours_cost <= theirs * (1.0 + 1e-5) + 1e-9,
+                "case {k}: cost {ours_cost:e} > {label}'s {theirs:e}"
+            );
+        }
+    }
+    eprintln!("largest |Δu|: {worst_c:e} against C, {worst_o:e} against wls-alloc");
+}
