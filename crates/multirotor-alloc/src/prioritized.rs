@@ -22,7 +22,11 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use crate::MAX_ROTORS;
+use crate::allocate::Law;
+use crate::error::MultirotorError;
+use crate::rank::{prioritized_inverse, PrioritizedInverse};
+use crate::vehicle::{Multirotor, MAX_ROTORS};
+use crate::wls::columns;
 
 /// Relative width of the band a held stage value is kept in.
 pub const HOLD: f64 = 1e-8;
@@ -507,5 +511,121 @@ impl PrioritizedProblem {
                 .sum::<f64>()
                 / scale
         })
+    }
+}
+
+/// `Prioritized`: the exact lexicographic optimum (see the module), the yardstick of the
+/// other methods.
+///
+/// When `A⁺ v` (the [`PseudoInverse`](crate::PseudoInverse) gains) lies inside the bounds
+/// on a full-rank `A`, the command is produced exactly, every stage's optimum is zero and
+/// that `u` is returned without a program; otherwise the stages run.
+#[derive(Debug)]
+pub struct Prioritized {
+    nominal: Multirotor,
+    vehicle: Multirotor,
+    inverse: PrioritizedInverse,
+    problem: PrioritizedProblem,
+    last: Option<PrioritizedOutcome>,
+}
+
+fn setup_failed(_: PrioritizedError) -> MultirotorError {
+    MultirotorError::SolverFailed {
+        method: "Prioritized",
+        reason: "Clarabel refused the program at set-up",
+    }
+}
+
+fn programs_for(vehicle: &Multirotor) -> Result<PrioritizedProblem, MultirotorError> {
+    let cols = columns(vehicle);
+    PrioritizedProblem::new(
+        cols.get(..vehicle.n()).unwrap_or(&[]),
+        vehicle.lower(),
+        vehicle.upper(),
+    )
+    .map_err(setup_failed)
+}
+
+impl Prioritized {
+    /// The allocator for `vehicle` (its three programs are built here, once).
+    pub fn new(vehicle: &Multirotor) -> Result<Self, MultirotorError> {
+        Ok(Self {
+            nominal: *vehicle,
+            vehicle: *vehicle,
+            inverse: prioritized_inverse(vehicle),
+            problem: programs_for(vehicle)?,
+            last: None,
+        })
+    }
+
+    /// How the last call went: `None` when it took the pseudo-inverse (no program) or
+    /// before the first call; else `λ`, whether the closest-torque fallback ran, and how
+    /// many programs were solved.
+    pub fn last_outcome(&self) -> Option<PrioritizedOutcome> {
+        self.last
+    }
+
+    /// The stages alone, without the pseudo-inverse shortcut (for tests and benchmarks).
+    pub fn solve_programs(
+        &mut self,
+        command: &[f64; 4],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<PrioritizedOutcome, MultirotorError> {
+        self.problem
+            .solve(command, lower, upper)
+            .map_err(|e| match e {
+                PrioritizedError::Solver { stage: 2, .. } => MultirotorError::SolverFailed {
+                    method: "Prioritized",
+                    reason: "Clarabel did not solve the roll/pitch stage",
+                },
+                PrioritizedError::Solver { .. } => MultirotorError::SolverFailed {
+                    method: "Prioritized",
+                    reason: "Clarabel did not solve the yaw stage",
+                },
+                PrioritizedError::Setup(_) => setup_failed(e),
+            })
+    }
+}
+
+impl Law for Prioritized {
+    fn vehicle(&self) -> &Multirotor {
+        &self.vehicle
+    }
+    fn nominal(&self) -> &Multirotor {
+        &self.nominal
+    }
+    fn refit(&mut self, vehicle: Multirotor) -> Result<(), MultirotorError> {
+        self.problem = programs_for(&vehicle)?;
+        self.inverse = prioritized_inverse(&vehicle);
+        self.vehicle = vehicle;
+        Ok(())
+    }
+    fn solve(
+        &mut self,
+        command: &[f64; 4],
+        lower: &[f64],
+        upper: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), MultirotorError> {
+        if !self.inverse.lost.iter().any(|&l| l) {
+            let mut inside = true;
+            for ((x, gains), (&l, &h)) in u
+                .iter_mut()
+                .zip(&self.inverse.gains)
+                .zip(lower.iter().zip(upper))
+            {
+                *x = gains.iter().zip(command).map(|(g, v)| g * v).sum();
+                inside &= l <= *x && *x <= h;
+            }
+            if inside {
+                self.last = None;
+                return Ok(());
+            }
+        }
+        let outcome = self.solve_programs(command, lower, upper)?;
+        u.iter_mut().zip(&outcome.u).for_each(|(d, s)| *d = *s);
+        self.last = Some(outcome);
+        Ok(())
     }
 }

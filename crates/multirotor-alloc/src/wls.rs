@@ -18,7 +18,9 @@
 //! - an input with `lower = upper` is pinned and never freed (wls-alloc would free and
 //!   re-bind it on every iteration until `max_iter`).
 
-use crate::MAX_ROTORS;
+use crate::allocate::Law;
+use crate::error::MultirotorError;
+use crate::vehicle::{Multirotor, MAX_ROTORS};
 
 /// `θ` of wls-alloc's `γ` rule (`γ ≥ √σ θ / max W_u`), the value its examples use.
 pub const GAMMA_THETA: f64 = 2e-9;
@@ -32,23 +34,6 @@ const MIN_WEIGHT: f64 = 1e-6;
 const REL_TOL: f64 = 1e-11;
 
 type Square = [[f64; MAX_ROTORS]; MAX_ROTORS];
-
-/// What makes a WLS problem unusable (checked once, when it is built).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WlsSetupError {
-    /// `wv` must be positive and finite.
-    Wv(f64),
-    /// `wu` must be positive and finite.
-    Wu(f64),
-    /// `u_pref` must be finite.
-    UPref(f64),
-    /// `gamma` must be positive and finite.
-    Gamma(f64),
-    /// `max_iter` must be at least 1.
-    MaxIter(usize),
-    /// The number of inputs must be `1..=MAX_ROTORS` and match every array.
-    Size(usize),
-}
 
 /// The fixed part of a WLS problem: everything that depends on the vehicle and the
 /// weights, not on the command.
@@ -163,28 +148,50 @@ impl WlsProblem {
         u_pref: &[f64],
         gamma: Option<f64>,
         max_iter: usize,
-    ) -> Result<Self, WlsSetupError> {
+    ) -> Result<Self, MultirotorError> {
         let n = columns.len();
-        if n == 0 || n > MAX_ROTORS || wu.len() != n || u_pref.len() != n {
-            return Err(WlsSetupError::Size(n));
+        if n == 0 || n > MAX_ROTORS {
+            return Err(MultirotorError::RotorCount { n });
         }
-        if let Some(&w) = wv.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
-            return Err(WlsSetupError::Wv(w));
+        for (name, got) in [("wu", wu.len()), ("u_pref", u_pref.len())] {
+            if got != n {
+                return Err(MultirotorError::LengthMismatch {
+                    name,
+                    expected: n,
+                    got,
+                });
+            }
         }
-        if let Some(&w) = wu.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
-            return Err(WlsSetupError::Wu(w));
+        let positive = |x: &f64| x.is_finite() && *x > 0.0;
+        if let Some((i, &w)) = wv.iter().enumerate().find(|(_, w)| !positive(w)) {
+            return Err(MultirotorError::invalid("wv", Some(i), w, "finite and > 0"));
         }
-        if let Some(&p) = u_pref.iter().find(|p| !p.is_finite()) {
-            return Err(WlsSetupError::UPref(p));
+        if let Some((i, &w)) = wu.iter().enumerate().find(|(_, w)| !positive(w)) {
+            return Err(MultirotorError::invalid("wu", Some(i), w, "finite and > 0"));
+        }
+        if let Some((i, &p)) = u_pref.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+            return Err(MultirotorError::invalid("u_pref", Some(i), p, "finite"));
         }
         if max_iter == 0 {
-            return Err(WlsSetupError::MaxIter(max_iter));
+            return Err(MultirotorError::invalid(
+                "max_iter",
+                None,
+                0.0,
+                "at least 1",
+            ));
         }
         let wu = normalised(wu);
         let wu_max = wu.iter().copied().fold(0.0, f64::max);
         let gamma = match gamma {
             Some(g) if g.is_finite() && g > 0.0 => g,
-            Some(g) => return Err(WlsSetupError::Gamma(g)),
+            Some(g) => {
+                return Err(MultirotorError::invalid(
+                    "gamma",
+                    None,
+                    g,
+                    "finite and > 0 (None for the default rule)",
+                ))
+            }
             None => default_gamma(columns, &wv, wu_max),
         };
         let wv2 = wv.map(|w| w * w);
@@ -502,4 +509,158 @@ fn cholesky_solve(
         }
     }
     Ok(())
+}
+
+/// `WLS`: the weighted least-squares allocator with box constraints (see the module).
+///
+/// `u_pref` defaults to the vehicle's lower bounds (least effort) and `γ` to wls-alloc's
+/// rule; the working set and solution of each call warm-start the next.
+#[derive(Debug, Clone)]
+pub struct Wls {
+    nominal: Multirotor,
+    vehicle: Multirotor,
+    wv: [f64; 4],
+    wu: [f64; MAX_ROTORS],
+    u_pref: [f64; MAX_ROTORS],
+    gamma: Option<f64>,
+    problem: WlsProblem,
+    state: WlsState,
+    last: WlsOutcome,
+}
+
+/// The columns of `A`, `[T, L, M, N]` per rotor.
+pub(crate) fn columns(vehicle: &Multirotor) -> [[f64; 4]; MAX_ROTORS] {
+    let a = vehicle.effectiveness();
+    core::array::from_fn(|j| {
+        core::array::from_fn(|r| a.get(r).and_then(|row| row.get(j)).copied().unwrap_or(0.0))
+    })
+}
+
+impl Wls {
+    /// The allocator for `vehicle` with output weights `wv` (`[T, L, M, N]`), input
+    /// weights `wu` (length `n`), preferred input `u_pref` (length `n`), `gamma` and the
+    /// iteration limit `max_iter`; every setting is checked.
+    pub fn new(
+        vehicle: &Multirotor,
+        wv: [f64; 4],
+        wu: &[f64],
+        u_pref: Option<&[f64]>,
+        gamma: Option<f64>,
+        max_iter: usize,
+    ) -> Result<Self, MultirotorError> {
+        let n = vehicle.n();
+        let u_pref = u_pref.unwrap_or(vehicle.lower());
+        let cols = columns(vehicle);
+        let problem = WlsProblem::new(
+            cols.get(..n).unwrap_or(&[]),
+            wv,
+            wu,
+            u_pref,
+            gamma,
+            max_iter,
+        )?;
+        let mut wu_store = [0.0; MAX_ROTORS];
+        let mut pref_store = [0.0; MAX_ROTORS];
+        wu_store.iter_mut().zip(wu).for_each(|(d, s)| *d = *s);
+        pref_store.iter_mut().zip(u_pref).for_each(|(d, s)| *d = *s);
+        let middle: [f64; MAX_ROTORS] = core::array::from_fn(|j| {
+            let (l, h) = (vehicle.lower().get(j), vehicle.upper().get(j));
+            0.5 * (l.copied().unwrap_or(0.0) + h.copied().unwrap_or(0.0))
+        });
+        Ok(Self {
+            nominal: *vehicle,
+            vehicle: *vehicle,
+            wv,
+            wu: wu_store,
+            u_pref: pref_store,
+            gamma,
+            problem,
+            state: WlsState::cold(&middle),
+            last: WlsOutcome {
+                iterations: 0,
+                converged: true,
+            },
+        })
+    }
+
+    /// `W_v`.
+    pub fn wv(&self) -> [f64; 4] {
+        self.wv
+    }
+    /// `W_u` as given (length `n`).
+    pub fn wu(&self) -> &[f64] {
+        self.wu.get(..self.vehicle.n()).unwrap_or(&[])
+    }
+    /// `u_pref` in use (length `n`).
+    pub fn u_pref(&self) -> &[f64] {
+        self.u_pref.get(..self.vehicle.n()).unwrap_or(&[])
+    }
+    /// `γ` as given (`None`: the rule's, see [`Wls::gamma_in_use`]).
+    pub fn gamma(&self) -> Option<f64> {
+        self.gamma
+    }
+    /// `γ` in use.
+    pub fn gamma_in_use(&self) -> f64 {
+        self.problem.gamma()
+    }
+    /// The iteration limit.
+    pub fn max_iter(&self) -> usize {
+        self.problem.max_iter()
+    }
+    /// How the last call ended (iterations, converged).
+    pub fn last_outcome(&self) -> WlsOutcome {
+        self.last
+    }
+    /// Forgets the warm start (every input free, at the middle of its bounds).
+    pub fn reset(&mut self) {
+        let n = self.vehicle.n();
+        let middle: [f64; MAX_ROTORS] = core::array::from_fn(|j| {
+            let (l, h) = (self.vehicle.lower().get(j), self.vehicle.upper().get(j));
+            0.5 * (l.copied().unwrap_or(0.0) + h.copied().unwrap_or(0.0))
+        });
+        self.state = WlsState::cold(middle.get(..n).unwrap_or(&[]));
+    }
+}
+
+impl Law for Wls {
+    fn vehicle(&self) -> &Multirotor {
+        &self.vehicle
+    }
+    fn nominal(&self) -> &Multirotor {
+        &self.nominal
+    }
+    fn refit(&mut self, vehicle: Multirotor) -> Result<(), MultirotorError> {
+        let n = vehicle.n();
+        let cols = columns(&vehicle);
+        self.problem = WlsProblem::new(
+            cols.get(..n).unwrap_or(&[]),
+            self.wv,
+            self.wu.get(..n).unwrap_or(&[]),
+            self.u_pref.get(..n).unwrap_or(&[]),
+            self.gamma,
+            self.problem.max_iter(),
+        )?;
+        self.vehicle = vehicle;
+        Ok(())
+    }
+    fn solve(
+        &mut self,
+        command: &[f64; 4],
+        lower: &[f64],
+        upper: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), MultirotorError> {
+        let mut state = self.state;
+        let outcome = self
+            .problem
+            .solve(command, lower, upper, &mut state)
+            .map_err(|SingularSubproblem| MultirotorError::SolverFailed {
+                method: "WLS",
+                reason: "a subproblem is numerically singular (gamma too small)",
+            })?;
+        self.state = state;
+        self.last = outcome;
+        u.iter_mut().zip(&state.u).for_each(|(d, s)| *d = *s);
+        Ok(())
+    }
 }

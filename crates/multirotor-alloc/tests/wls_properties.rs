@@ -3,7 +3,7 @@
 //! are pinned; the `γ` rule and the weights are validated.
 #![allow(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used)]
 
-use multirotor_alloc::wls::{WlsProblem, WlsSetupError, WlsState};
+use multirotor_alloc::wls::{WlsProblem, WlsState};
 use proptest::prelude::*;
 
 #[derive(Debug, Clone)]
@@ -184,37 +184,22 @@ fn iteration_limit_is_reported_with_a_feasible_iterate() {
 }
 
 #[test]
-fn settings_are_validated() {
+fn settings_are_validated_and_named() {
     let s = quad();
     let new = |wv: [f64; 4], wu: &[f64], pref: &[f64], gamma, it| {
-        WlsProblem::new(&s.columns, wv, wu, pref, gamma, it).map(|_| ())
+        WlsProblem::new(&s.columns, wv, wu, pref, gamma, it)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     };
     let ok = [1.0; 4];
-    assert_eq!(
-        new([1.0, 0.0, 1.0, 1.0], &ok, &ok, None, 10),
-        Err(WlsSetupError::Wv(0.0))
-    );
-    assert!(matches!(
-        new(ok, &[1.0, f64::NAN, 1.0, 1.0], &ok, None, 10),
-        Err(WlsSetupError::Wu(_))
-    ));
-    assert_eq!(
-        new(ok, &[1.0, -1.0, 1.0, 1.0], &ok, None, 10),
-        Err(WlsSetupError::Wu(-1.0))
-    );
-    assert!(matches!(
-        new(ok, &ok, &[0.0, f64::INFINITY, 0.0, 0.0], None, 10),
-        Err(WlsSetupError::UPref(_))
-    ));
-    assert_eq!(
-        new(ok, &ok, &ok, Some(0.0), 10),
-        Err(WlsSetupError::Gamma(0.0))
-    );
-    assert_eq!(new(ok, &ok, &ok, None, 0), Err(WlsSetupError::MaxIter(0)));
-    assert_eq!(
-        new(ok, &[1.0; 3], &ok, None, 10),
-        Err(WlsSetupError::Size(4))
-    );
+    let err = |r: Result<(), String>| r.unwrap_err();
+    assert!(err(new([1.0, 0.0, 1.0, 1.0], &ok, &ok, None, 10)).contains("wv[1] = 0"));
+    assert!(err(new(ok, &[1.0, f64::NAN, 1.0, 1.0], &ok, None, 10)).contains("wu[1] = NaN"));
+    assert!(err(new(ok, &[1.0, -1.0, 1.0, 1.0], &ok, None, 10)).contains("wu[1] = -1"));
+    assert!(err(new(ok, &ok, &[0.0, f64::INFINITY, 0.0, 0.0], None, 10)).contains("u_pref[1]"));
+    assert!(err(new(ok, &ok, &ok, Some(0.0), 10)).contains("gamma = 0"));
+    assert!(err(new(ok, &ok, &ok, None, 0)).contains("max_iter"));
+    assert!(err(new(ok, &[1.0; 3], &ok, None, 10)).contains("wu has length 3"));
     assert!(new(ok, &ok, &ok, Some(0.1), 10).is_ok());
 }
 
