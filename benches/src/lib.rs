@@ -157,3 +157,140 @@ pub fn tilt_wrenches(
         })
         .collect()
 }
+
+/// The baseline of `Prioritized`: ONE Clarabel solve of its roll/pitch program (maximise
+/// `λ` with `T` held and `(L, M) = λ (L̂, M̂)`, inputs scaled to `[0, 1]`, rows to their
+/// range), written here independently of `multirotor-alloc`. `solve` updates `b` and the
+/// `λ` column in place and solves (no set-up); `solve_fresh` builds the solver each time.
+pub struct OneClarabelSolve {
+    scaled: Vec<[f64; 4]>,
+    base: [f64; 4],
+    scale: [f64; 4],
+    solver: clarabel::solver::DefaultSolver<f64>,
+    values: Vec<f64>,
+    lambda_index: [usize; 2],
+    b: Vec<f64>,
+}
+
+impl OneClarabelSolve {
+    pub fn new(veh: &multirotor_alloc::Multirotor) -> Self {
+        let n = veh.n();
+        let (lo, hi) = (veh.lower(), veh.upper());
+        let scale: [f64; 4] = core::array::from_fn(|r| {
+            veh.row(r)
+                .iter()
+                .zip(lo.iter().zip(hi))
+                .map(|(a, (l, h))| a.abs() * (h - l))
+                .sum()
+        });
+        let scaled: Vec<[f64; 4]> = (0..n)
+            .map(|j| core::array::from_fn(|r| veh.row(r)[j] * (hi[j] - lo[j]) / scale[r]))
+            .collect();
+        let base = veh.wrench(lo);
+        let (a, values, lambda_index, b) = Self::matrix(&scaled, [0.0; 4]);
+        let solver = Self::build(&a, &b, n);
+        Self {
+            scaled,
+            base,
+            scale,
+            solver,
+            values,
+            lambda_index,
+            b,
+        }
+    }
+
+    fn settings() -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .build()
+            .expect("valid settings")
+    }
+
+    /// Rows: L, M (equalities), ±T (band), ±x_i, ±λ; `b` from the scaled command `v`.
+    fn matrix(
+        scaled: &[[f64; 4]],
+        v: [f64; 4],
+    ) -> (
+        clarabel::algebra::CscMatrix<f64>,
+        Vec<f64>,
+        [usize; 2],
+        Vec<f64>,
+    ) {
+        let n = scaled.len();
+        let rows = 4 + 2 * n + 2;
+        let (mut colptr, mut rowval, mut values) = (vec![0], vec![], vec![]);
+        for (j, c) in scaled.iter().enumerate() {
+            for (row, value) in [(0, c[1]), (1, c[2]), (2, c[0]), (3, -c[0])] {
+                rowval.push(row);
+                values.push(value);
+            }
+            rowval.extend([4 + 2 * j, 5 + 2 * j]);
+            values.extend([1.0, -1.0]);
+            colptr.push(rowval.len());
+        }
+        let lambda_index = [values.len(), values.len() + 1];
+        rowval.extend([0, 1, rows - 2, rows - 1]);
+        values.extend([-v[1], -v[2], 1.0, -1.0]);
+        colptr.push(rowval.len());
+        let a = clarabel::algebra::CscMatrix::new(rows, n + 1, colptr, rowval, values.clone());
+        let b = vec![0.0; rows];
+        (a, values, lambda_index, b)
+    }
+
+    fn build(
+        a: &clarabel::algebra::CscMatrix<f64>,
+        b: &[f64],
+        n: usize,
+    ) -> clarabel::solver::DefaultSolver<f64> {
+        use clarabel::solver::SupportedConeT::{NonnegativeConeT, ZeroConeT};
+        let p = clarabel::algebra::CscMatrix::new(n + 1, n + 1, vec![0; n + 2], vec![], vec![]);
+        let mut q = vec![0.0; n + 1];
+        q[n] = -1.0;
+        let cones = [ZeroConeT(2), NonnegativeConeT(b.len() - 2)];
+        clarabel::solver::DefaultSolver::new(&p, &q, a, b, &cones, Self::settings())
+            .expect("valid program")
+    }
+
+    /// `(b, λ column)` for command `v`, the thrust held at `T̂` clamped to the range.
+    fn data(&self, v: &[f64; 4]) -> ([f64; 4], Vec<f64>) {
+        let n = self.scaled.len();
+        let s: [f64; 4] = core::array::from_fn(|r| v[r] / self.scale[r]);
+        let t = ((v[0] - self.base[0]) / self.scale[0]).clamp(0.0, 1.0);
+        let mut b = vec![0.0; 4 + 2 * n + 2];
+        b[0] = -self.base[1] / self.scale[1];
+        b[1] = -self.base[2] / self.scale[2];
+        b[2] = t + 1e-8;
+        b[3] = -t + 1e-8;
+        for j in 0..n {
+            b[4 + 2 * j] = 1.0;
+        }
+        b[4 + 2 * n] = 1.0;
+        (s, b)
+    }
+
+    /// One solve on the built solver; returns `λ`.
+    pub fn solve(&mut self, v: &[f64; 4]) -> f64 {
+        use clarabel::solver::IPSolver;
+        let (s, b) = self.data(v);
+        self.b.copy_from_slice(&b);
+        self.values[self.lambda_index[0]] = -s[1];
+        self.values[self.lambda_index[1]] = -s[2];
+        self.solver.update_A(&self.values).expect("same pattern");
+        self.solver.update_b(&self.b).expect("same length");
+        self.solver.solve();
+        self.solver.solution.x[self.scaled.len()]
+    }
+
+    /// One solve with the solver built for it (set-up included); returns `λ`.
+    pub fn solve_fresh(&self, v: &[f64; 4]) -> f64 {
+        use clarabel::solver::IPSolver;
+        let (s, b) = self.data(v);
+        let (a, _, _, _) = Self::matrix(&self.scaled, s);
+        let mut solver = Self::build(&a, &b, self.scaled.len());
+        solver.solve();
+        solver.solution.x[self.scaled.len()]
+    }
+}
