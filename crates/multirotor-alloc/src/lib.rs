@@ -28,6 +28,7 @@
 mod allocate;
 mod batch;
 mod error;
+mod method;
 mod pinv;
 mod presets;
 pub mod prioritized;
@@ -37,8 +38,9 @@ mod vehicle;
 pub mod wls;
 
 pub use allocate::{axis_flags, Allocate, Allocation, AxisFlags, Bounds, Law, FLAG_TOLERANCE};
-pub use batch::{allocate_batch, BatchBounds, BatchOutput};
+pub use batch::{allocate_batch, check_batch, BatchBounds, BatchOutput};
 pub use error::MultirotorError;
+pub use method::{Kind, Method, Setting, Spec};
 pub use pinv::PseudoInverse;
 pub use presets::Frame;
 pub use prioritized::Prioritized;
