@@ -22,6 +22,7 @@ Signs, orderings and units follow the project's conventions (SI throughout).
 from alloc._alloc import (
     CCA,
     WCA,
+    WLS,
     Allocation,
     AllocError,
     BatchAllocation,
@@ -32,6 +33,7 @@ from alloc._alloc import (
     MultirotorAllocation,
     MultirotorBatch,
     NonFiniteInputError,
+    Prioritized,
     PseudoInverse,
     Reachable,
     Rotor,
@@ -49,6 +51,7 @@ from alloc._alloc import (
 __all__ = [
     "CCA",
     "WCA",
+    "WLS",
     "AllocError",
     "Allocation",
     "BatchAllocation",
@@ -59,6 +62,7 @@ __all__ = [
     "MultirotorAllocation",
     "MultirotorBatch",
     "NonFiniteInputError",
+    "Prioritized",
     "PseudoInverse",
     "Reachable",
     "Rotor",

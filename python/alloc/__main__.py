@@ -1,4 +1,4 @@
-"""Command line: `python -m alloc reproduce|demo|table1|bench`."""
+"""Command line: `python -m alloc reproduce|demo|table1|bench|compare`."""
 
 from __future__ import annotations
 
@@ -84,8 +84,21 @@ def main(argv: list[str] | None = None) -> int:
     bench = commands.add_parser("bench", help="timings against NumPy, Clarabel-Python, cvxpy")
     bench.add_argument("--out", default="out", help="folder for bench.md/json/png (default: out)")
     bench.add_argument("--quick", action="store_true", help="a short run (numbers not meaningful)")
+    compare = commands.add_parser(
+        "compare", help="every allocation method side by side: tables and attainable sets"
+    )
+    compare.add_argument(
+        "--out", default="out/compare", help="folder for compare.md/json/png (default: out/compare)"
+    )
+    compare.add_argument("--quick", action="store_true", help="a short run (fewer commands)")
     args = parser.parse_args(argv)
-    command = {"demo": demo, "table1": table, "reproduce": rep, "bench": bench}[args.command]
+    command = {
+        "demo": demo,
+        "table1": table,
+        "reproduce": rep,
+        "bench": bench,
+        "compare": compare,
+    }[args.command]
 
     def fail(message: str) -> NoReturn:
         # One line and exit status 2, as argparse does for a bad argument.
@@ -107,6 +120,10 @@ def main(argv: list[str] | None = None) -> int:
             from alloc.bench import run as run_bench
 
             run_bench(args.out, args.quick)
+        elif args.command == "compare":
+            from alloc.compare import run as run_compare
+
+            run_compare(args.out, args.quick)
         elif args.command == "table1":
             from alloc.table1 import run as run_table1
 

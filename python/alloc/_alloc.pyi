@@ -11,6 +11,7 @@ __all__ = [
     "CCA",
     "MAX_ROTORS",
     "WCA",
+    "WLS",
     "AllocError",
     "Allocation",
     "BatchAllocation",
@@ -21,6 +22,7 @@ __all__ = [
     "MultirotorAllocation",
     "MultirotorBatch",
     "NonFiniteInputError",
+    "Prioritized",
     "PseudoInverse",
     "Reachable",
     "Rotor",
@@ -555,6 +557,26 @@ class PseudoInverse(_GeneralAllocator):
     """u = A⁺ v, then clipped (CCA for any vehicle); rank loss drops axes."""
 
     def __new__(cls, vehicle: Multirotor) -> PseudoInverse: ...
+
+@final
+class WLS(_GeneralAllocator):
+    """Weighted least squares with box bounds by an active-set method (wls-alloc's law)."""
+
+    def __new__(
+        cls,
+        vehicle: Multirotor,
+        wv: _ArrayLike,
+        wu: _ArrayLike,
+        u_pref: _ArrayLike | None = None,
+        gamma: float | None = None,
+        max_iter: int | None = 100,
+    ) -> WLS: ...
+
+@final
+class Prioritized(_GeneralAllocator):
+    """The exact lexicographic optimum: thrust, then (L, M) along the command, then yaw."""
+
+    def __new__(cls, vehicle: Multirotor) -> Prioritized: ...
 
 def rate_bounds(
     previous: _ArrayLike,

@@ -9,7 +9,7 @@ use std::sync::{Mutex, MutexGuard};
 
 use multirotor_alloc::{
     allocate_batch, check_batch, Allocate, Allocation, BatchBounds, BatchOutput, Bounds, Kind,
-    Method, Multirotor, PseudoInverse, Setting, MAX_ROTORS,
+    Method, Multirotor, Prioritized, PseudoInverse, Setting, Wls, MAX_ROTORS,
 };
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -639,4 +639,24 @@ bounded; results report lost_axes.
 >>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
 >>> PseudoInverse(quad).allocate([16.2, 0.0, 0.0, 0.0]).saturated
 False";
+    PyWls, "WLS", Wls, "(vehicle, wv, wu, u_pref=None, gamma=None, max_iter=100)",
+    "Weighted least squares with box bounds by an active-set method (as Paparazzi/Indiflight
+and the wls-alloc crate): min |Wv (A u - v)|^2 + gamma^2 |Wu (u - u_pref)|^2, lower <= u <=
+upper. wv: 4 weights on [T, L, M, N]; wu: n weights (normalised by their minimum); u_pref:
+(n,), default the lower bounds; gamma: default wls-alloc's rule; warm-started from the
+previous call's working set; max_iter: active-set iterations.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> wls = WLS(quad, wv=[1e-1, 1.0, 1.0, 10.0], wu=[1.0] * 4)
+>>> round(float(wls.allocate([16.2, 0.0, 0.0, 0.0]).achieved[0]), 2)
+16.2";
+    PyPrioritized, "Prioritized", Prioritized, "(vehicle)",
+    "The exact lexicographic optimum (Clarabel): least |T - T^| first; then, with that thrust
+held, the largest lambda in [0, 1] with (L, M) = lambda (L^, M^); then, with both held, the
+least |N - N^|. The yardstick of the other methods.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> r = Prioritized(quad).allocate([16.2, 0.5, 0.0, 0.3])
+>>> r.torque_limited, r.yaw_limited
+(False, True)";
 }

@@ -24,12 +24,16 @@ use clarabel::solver::{
 
 use crate::allocate::Law;
 use crate::error::MultirotorError;
+use crate::method::{Method, Setting, Spec};
 use crate::rank::{prioritized_inverse, PrioritizedInverse};
 use crate::vehicle::{Multirotor, MAX_ROTORS};
-use crate::wls::columns;
+use crate::wls::{cholesky_solve, columns, Square};
 
 /// Relative width of the band a held stage value is kept in.
 pub const HOLD: f64 = 1e-8;
+/// A stage value within this (relative) distance of its target met it; an input this close
+/// to a bound is on it (the interior-point solutions are accurate to about `HOLD`).
+const SNAP: f64 = 1e-7;
 
 /// Why a prioritised allocator could not be built or could not solve.
 #[derive(Debug, Clone, PartialEq)]
@@ -453,7 +457,12 @@ impl PrioritizedProblem {
         };
         let (lm_held, lambda, fallback) = match direction {
             Some(lambda) => {
-                let lambda = lambda.max(0.0).min(1.0);
+                // Within the solver's tolerance of 1 is the whole torque.
+                let lambda = if lambda >= 1.0 - SNAP {
+                    1.0
+                } else {
+                    lambda.max(0.0)
+                };
                 (
                     [to_scaled(1, lambda * v[1]), to_scaled(2, lambda * v[2])],
                     lambda,
@@ -481,6 +490,51 @@ impl PrioritizedProblem {
                 .map_err(failed(3))?;
         }
 
+        // What to polish: the rows a stage met exactly (thrust always; (L, M) when λ = 1,
+        // else their direction; yaw when met); a limited axis floats.
+        let w = self.scaled_wrench(&x);
+        let met = |value: f64, target: f64| (value - target).abs() <= SNAP;
+        let (l_cmd, m_cmd) = (to_scaled(1, v[1]), to_scaled(2, v[2]));
+        let mut rows = [([0.0; 4], 0.0); 4];
+        let mut k = 0;
+        let mut push = |c: [f64; 4], t: f64| {
+            if let Some(slot) = rows.get_mut(k) {
+                *slot = (c, t);
+                k += 1;
+            }
+        };
+        push([1.0, 0.0, 0.0, 0.0], t_held);
+        if fallback || lambda == 1.0 {
+            let (lt, mt) = if fallback {
+                (l_cmd, m_cmd)
+            } else {
+                (lm_held[0], lm_held[1])
+            };
+            if !fallback || met(w[1], lt) {
+                push([0.0, 1.0, 0.0, 0.0], lt);
+            }
+            if !fallback || met(w[2], mt) {
+                push([0.0, 0.0, 1.0, 0.0], mt);
+            }
+        } else {
+            // L̂ M − M̂ L = 0 with L = base_L + σ_L w_L (and M alike), normalised.
+            let c = [0.0, -v[2] * scale[1], v[1] * scale[2], 0.0];
+            let norm = c
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            push(
+                c.map(|x| x / norm),
+                (v[2] * base[1] - v[1] * base[2]) / norm,
+            );
+        }
+        if met(w[3], n_target) {
+            push([0.0, 0.0, 0.0, 1.0], n_target);
+        }
+        self.polish(&mut x, rows.get(..k).unwrap_or(&[]), &xl, &xu);
+
         let mut u = [0.0; MAX_ROTORS];
         for (((slot, &xi), (&l0, &s)), (&l, &h)) in u
             .iter_mut()
@@ -496,6 +550,100 @@ impl PrioritizedProblem {
             fallback,
             programs: u8::try_from(programs).unwrap_or(u8::MAX),
         })
+    }
+
+    /// Moves the inputs strictly inside their bounds by the least-norm step that makes
+    /// every `(c, t)` of `rows` hold, `c · w(x) = t` (inputs within `SNAP` of a bound are
+    /// put on it first); kept only if it stays inside and reduces the residual. An
+    /// interior-point answer is accurate to ~1e-8; this makes the axes it met exact to
+    /// rounding, as the exact methods are.
+    fn polish(
+        &self,
+        x: &mut [f64; MAX_ROTORS],
+        rows: &[([f64; 4], f64)],
+        xl: &[f64; MAX_ROTORS],
+        xu: &[f64; MAX_ROTORS],
+    ) {
+        let n = self.n;
+        let k = rows.len();
+        let mut trial = *x;
+        let mut free = [false; MAX_ROTORS];
+        for (((xi, f), &l), &h) in trial
+            .iter_mut()
+            .zip(free.iter_mut())
+            .zip(xl)
+            .zip(xu)
+            .take(n)
+        {
+            if *xi <= l + SNAP {
+                *xi = l;
+            } else if *xi >= h - SNAP {
+                *xi = h;
+            } else {
+                *f = true;
+            }
+        }
+        let dot4 = |a: &[f64; 4], b: &[f64; 4]| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>();
+        let residual = |x: &[f64; MAX_ROTORS]| -> [f64; 4] {
+            let w = self.scaled_wrench(x);
+            let mut r = [0.0; 4];
+            for (slot, (c, t)) in r.iter_mut().zip(rows) {
+                *slot = t - dot4(c, &w);
+            }
+            r
+        };
+        let size = |r: &[f64; 4]| r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let before = size(&residual(x));
+        let r = residual(&trial);
+        // Row i of the polish system over input j: c_i · (scaled column j).
+        let entry = |i: usize, j: usize| -> f64 {
+            let c = self.columns.get(j).copied().unwrap_or([0.0; 4]);
+            let s = self.span.get(j).copied().unwrap_or(1.0);
+            let scaled: [f64; 4] = core::array::from_fn(|q| {
+                c.get(q).copied().unwrap_or(0.0) * s / self.row_scale.get(q).copied().unwrap_or(1.0)
+            });
+            rows.get(i).map_or(0.0, |(ci, _)| dot4(ci, &scaled))
+        };
+        // (G_F G_Fᵀ + εI) y = r, δ_F = G_Fᵀ y.
+        let mut gram: Square = [[0.0; MAX_ROTORS]; MAX_ROTORS];
+        for (i, row) in gram.iter_mut().enumerate().take(k) {
+            for (q, slot) in row.iter_mut().enumerate().take(k) {
+                *slot = (0..n)
+                    .filter(|&j| free.get(j).copied().unwrap_or(false))
+                    .map(|j| entry(i, j) * entry(q, j))
+                    .sum();
+                if i == q {
+                    *slot += 1e-12;
+                }
+            }
+        }
+        let mut y = [0.0; MAX_ROTORS];
+        y.iter_mut().zip(&r).for_each(|(d, s)| *d = *s);
+        if cholesky_solve(&mut gram, &mut y, k).is_err() {
+            return;
+        }
+        for (j, ((xi, &f), (&l, &h))) in trial
+            .iter_mut()
+            .zip(&free)
+            .zip(xl.iter().zip(xu))
+            .enumerate()
+            .take(n)
+        {
+            if f {
+                *xi += y
+                    .iter()
+                    .take(k)
+                    .enumerate()
+                    .map(|(i, yi)| yi * entry(i, j))
+                    .sum::<f64>();
+                if !(l..=h).contains(xi) {
+                    return;
+                }
+            }
+        }
+        if size(&residual(&trial)) <= before {
+            *x = trial;
+        }
     }
 
     /// `w(x) = (A u(x) − base) / σ` for scaled inputs `x`.
@@ -627,5 +775,15 @@ impl Law for Prioritized {
         u.iter_mut().zip(&outcome.u).for_each(|(d, s)| *d = *s);
         self.last = Some(outcome);
         Ok(())
+    }
+}
+
+impl Method for Prioritized {
+    const SETTINGS: &'static [Spec] = &[];
+    fn build(vehicle: &Multirotor, _settings: &[Setting]) -> Result<Self, MultirotorError> {
+        Self::new(vehicle)
+    }
+    fn settings(&self) -> Vec<Setting> {
+        Vec::new()
     }
 }

@@ -20,6 +20,7 @@
 
 use crate::allocate::Law;
 use crate::error::MultirotorError;
+use crate::method::{Kind, Method, Setting, Spec};
 use crate::vehicle::{Multirotor, MAX_ROTORS};
 
 /// `θ` of wls-alloc's `γ` rule (`γ ≥ √σ θ / max W_u`), the value its examples use.
@@ -33,7 +34,7 @@ const MIN_WEIGHT: f64 = 1e-6;
 /// gradient's scale).
 const REL_TOL: f64 = 1e-11;
 
-type Square = [[f64; MAX_ROTORS]; MAX_ROTORS];
+pub(crate) type Square = [[f64; MAX_ROTORS]; MAX_ROTORS];
 
 /// The fixed part of a WLS problem: everything that depends on the vehicle and the
 /// weights, not on the command.
@@ -455,7 +456,7 @@ impl WlsProblem {
 
 /// Solves `M x = b` in place for symmetric positive definite `M` (leading `n × n` block):
 /// `M` becomes its Cholesky factor `L` (lower triangle), `b` becomes `x`.
-fn cholesky_solve(
+pub(crate) fn cholesky_solve(
     m: &mut Square,
     b: &mut [f64; MAX_ROTORS],
     n: usize,
@@ -523,6 +524,7 @@ pub struct Wls {
     wu: [f64; MAX_ROTORS],
     u_pref: [f64; MAX_ROTORS],
     gamma: Option<f64>,
+    u_pref_given: bool,
     problem: WlsProblem,
     state: WlsState,
     last: WlsOutcome,
@@ -549,6 +551,7 @@ impl Wls {
         max_iter: usize,
     ) -> Result<Self, MultirotorError> {
         let n = vehicle.n();
+        let u_pref_given = u_pref.is_some();
         let u_pref = u_pref.unwrap_or(vehicle.lower());
         let cols = columns(vehicle);
         let problem = WlsProblem::new(
@@ -574,6 +577,7 @@ impl Wls {
             wu: wu_store,
             u_pref: pref_store,
             gamma,
+            u_pref_given,
             problem,
             state: WlsState::cold(&middle),
             last: WlsOutcome {
@@ -662,5 +666,86 @@ impl Law for Wls {
         self.last = outcome;
         u.iter_mut().zip(&state.u).for_each(|(d, s)| *d = *s);
         Ok(())
+    }
+}
+
+/// A vector setting's values, or an error naming it when absent.
+fn required<'a>(name: &'static str, s: Option<&'a Setting>) -> Result<&'a [f64], MultirotorError> {
+    match s {
+        Some(Setting::Vector { values, len }) => Ok(values.get(..*len).unwrap_or(&[])),
+        _ => Err(MultirotorError::invalid(
+            name,
+            None,
+            f64::NAN,
+            "given (it has no default)",
+        )),
+    }
+}
+
+impl Method for Wls {
+    const SETTINGS: &'static [Spec] = &[
+        Spec {
+            name: "wv",
+            kind: Kind::Vector,
+            default: Setting::Unset,
+        },
+        Spec {
+            name: "wu",
+            kind: Kind::Vector,
+            default: Setting::Unset,
+        },
+        Spec {
+            name: "u_pref",
+            kind: Kind::Vector,
+            default: Setting::Unset,
+        },
+        Spec {
+            name: "gamma",
+            kind: Kind::Real,
+            default: Setting::Unset,
+        },
+        Spec {
+            name: "max_iter",
+            kind: Kind::Integer,
+            default: Setting::Integer(100),
+        },
+    ];
+
+    fn build(vehicle: &Multirotor, settings: &[Setting]) -> Result<Self, MultirotorError> {
+        let wv = required("wv", settings.first())?;
+        let wv: [f64; 4] = wv.try_into().map_err(|_| MultirotorError::LengthMismatch {
+            name: "wv",
+            expected: 4,
+            got: wv.len(),
+        })?;
+        let wu = required("wu", settings.get(1))?;
+        let u_pref = match settings.get(2) {
+            Some(Setting::Vector { values, len }) => Some(values.get(..*len).unwrap_or(&[])),
+            _ => None,
+        };
+        let gamma = match settings.get(3) {
+            Some(Setting::Real(g)) => Some(*g),
+            _ => None,
+        };
+        let max_iter = match settings.get(4) {
+            Some(Setting::Integer(i)) => usize::try_from(*i).unwrap_or(usize::MAX),
+            _ => 100,
+        };
+        Self::new(vehicle, wv, wu, u_pref, gamma, max_iter)
+    }
+
+    fn settings(&self) -> Vec<Setting> {
+        let vector = |v: &[f64]| Setting::vector(v).unwrap_or(Setting::Unset);
+        vec![
+            vector(&self.wv),
+            vector(self.wu()),
+            if self.u_pref_given {
+                vector(self.u_pref())
+            } else {
+                Setting::Unset
+            },
+            self.gamma.map_or(Setting::Unset, Setting::Real),
+            Setting::Integer(u32::try_from(self.max_iter()).unwrap_or(u32::MAX)),
+        ]
     }
 }

@@ -86,10 +86,16 @@ proptest! {
         pinv.allocate(v, None, &mut reference).unwrap();
         let outcome = p.solve_programs(&v, veh.lower(), veh.upper()).unwrap();
         if !reference.saturated {
+            // Polished to rounding, so the flags (at 1e-9 of the reach) say produced.
             let w = veh.wrench(&outcome.u);
             for i in 0..4 {
-                prop_assert!((w[i] - v[i]).abs() <= 1e-6 * veh.reach()[i], "{v:?}: axis {i}: {w:?}");
+                prop_assert!((w[i] - v[i]).abs() <= 1e-12 * veh.reach()[i], "{v:?}: axis {i}: {w:?}");
             }
+        }
+        // A thrust in range is met to rounding, whatever else is limited.
+        let (t_lo, t_hi) = thrust_range(&veh, veh.lower(), veh.upper());
+        if v[0] > t_lo && v[0] < t_hi {
+            prop_assert!(!out.thrust_limited, "{v:?}: {:?}", out.achieved);
         }
     }
 

@@ -161,3 +161,49 @@ fn every_regression_case_matches_the_c_reference_and_wls_alloc() {
     }
     eprintln!("largest |Δu|: {worst_c:e} against C, {worst_o:e} against wls-alloc");
 }
+
+#[test]
+fn iterations_match_wls_alloc_cold_and_warm() {
+    // The same active-set path: per solve, as many subproblems as wls-alloc (its f32
+    // tolerance may stop one earlier or later on a near-degenerate multiplier, and a warm
+    // stream that once parts may stay apart: at most 1 solve in 1000 by more than one).
+    let p = ours();
+    let mut o = oracle();
+    let mut warm = WlsState::cold(&[0.5; 6]);
+    o.set_warmstart(&wls_alloc::VecN::<6>::from_element(0.5));
+    let (z, one) = (
+        wls_alloc::VecN::<6>::zeros(),
+        wls_alloc::VecN::<6>::from_element(1.0),
+    );
+    let (mut ours_total, mut theirs_total, mut off) = (0, 0, 0);
+    for case in cases() {
+        let vf = wls_alloc::VecN::<4>::from_column_slice(&case.v.map(|x| x as f32));
+        let mut cold = WlsState::cold(&[0.5; 6]);
+        let mut c = oracle();
+        c.set_warmstart(&wls_alloc::VecN::<6>::from_element(0.5));
+        let pairs = [
+            (
+                p.solve(&case.v, &[0.0; 6], &[1.0; 6], &mut cold)
+                    .unwrap()
+                    .iterations,
+                c.solve(&vf, &z, &z, &one, 100).iterations,
+            ),
+            (
+                p.solve(&case.v, &[0.0; 6], &[1.0; 6], &mut warm)
+                    .unwrap()
+                    .iterations,
+                o.solve(&vf, &z, &z, &one, 100).iterations,
+            ),
+        ];
+        for (a, b) in pairs {
+            ours_total += a;
+            theirs_total += b;
+            off += usize::from(a.abs_diff(b) > 1);
+        }
+    }
+    assert!(off <= 2, "{off} of 2000 solves took a different path");
+    assert!(
+        ours_total.abs_diff(theirs_total) <= 20,
+        "{ours_total} vs {theirs_total}"
+    );
+}
