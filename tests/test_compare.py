@@ -51,7 +51,7 @@ def test_files_and_table_structure(report: tuple[dict, Path]) -> None:
         for level in vehicle["attainable"]:
             assert set(level["radii"]) == set(vehicle["methods"])
     hexa = data["vehicles"]["hexacopter (Table 1)"]
-    assert {"WCA", "CCA"} <= set(hexa["methods"])
+    assert {"WCA", "WCA (no yaw reserve)", "CCA"} <= set(hexa["methods"])
     # Rows that are not in this build are named, never silently dropped.
     every = set(hexa["methods"]) | set(hexa["skipped"])
     assert "CCA behind WCA's thrust clamp and yaw limit" in every
@@ -82,6 +82,7 @@ def test_what_follows_from_the_definitions(report: tuple[dict, Path]) -> None:
     for level in hexa["attainable"]:
         if level["yaw_fraction"] == 0.0:
             # WCA at N̂ = 0 reaches the full attainable set (Ducard & Hua's claim).
-            assert level["area_fraction"]["WCA"] >= 0.995
-            # CCA does not: clipping loses torque inside the set.
-            assert level["area_fraction"]["CCA"] < level["area_fraction"]["WCA"]
+            assert level["area_fraction"]["WCA (no yaw reserve)"] >= 0.995
+            # CCA does not away from half thrust: clipping loses torque inside the set.
+            if abs(level["thrust_fraction"] - 0.5) > 0.1:
+                assert level["area_fraction"]["CCA"] < 0.9

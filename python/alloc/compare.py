@@ -30,6 +30,8 @@ import alloc
 Array = npt.NDArray[np.float64]
 #: A command counts as produced when every axis is within this fraction of its reach.
 EXACT_TOL = 1e-6
+#: WCA's yaw reserve `N_max` (N·m) in the comparison (the README's example).
+WCA_YAW_RESERVE = 0.05
 #: Commands whose (L̂, M̂) is below this fraction of the reach have no direction to keep.
 DIRECTION_FLOOR = 1e-3
 
@@ -46,8 +48,10 @@ class Settings:
     yaw_levels: tuple[float, ...]
 
 
-FULL = Settings(4000, 400, 72, 24, (0.25, 0.5, 0.75), (0.0, 0.25, 0.5))
-QUICK = Settings(300, 30, 24, 12, (0.5,), (0.0, 0.5))
+# At exactly half thrust the planar hexacopter's pseudo-inverse set is the whole set: the
+# levels avoid making that the only thrust looked at.
+FULL = Settings(4000, 400, 72, 24, (0.2, 0.35, 0.5, 0.75), (0.0, 0.25, 0.5))
+QUICK = Settings(300, 30, 24, 12, (0.3,), (0.0, 0.5))
 
 
 @dataclass
@@ -102,7 +106,9 @@ def methods(
     out: list[Method] = []
     skipped: dict[str, str] = {}
     if hexa is not None:
-        out.append(_general("WCA", "wca", alloc.WCA(hexa)))
+        # The API tour's yaw reserve, and none (the paper's law for N̂ = 0).
+        out.append(_general("WCA", "wca", alloc.WCA(hexa, yaw_reserve=WCA_YAW_RESERVE)))
+        out.append(_general("WCA (no yaw reserve)", "wca", alloc.WCA(hexa, yaw_reserve=0.0)))
         out.append(_general("CCA", "cca", alloc.CCA(hexa)))
         clamped = getattr(alloc, "ClampedCCA", None)
         label = "CCA behind WCA's thrust clamp and yaw limit"
