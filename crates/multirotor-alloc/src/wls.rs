@@ -49,6 +49,9 @@ pub struct WlsProblem {
     pull: [f64; MAX_ROTORS],
     /// The largest diagonal entry of `H`, the scale of the multiplier tolerance.
     hessian_scale: f64,
+    /// The Cholesky factor of `H` itself: the subproblem with every input free, which is
+    /// a cold start's first and the unsaturated command's only one, needs no factoring.
+    full_factor: Square,
     gamma: f64,
     wu: [f64; MAX_ROTORS],
     max_iter: usize,
@@ -221,9 +224,19 @@ impl WlsProblem {
             .enumerate()
             .map(|(i, row)| row.get(i).copied().unwrap_or(0.0))
             .fold(0.0, f64::max);
+        let mut full_factor = hessian;
+        cholesky(&mut full_factor, n).map_err(|SingularSubproblem| {
+            MultirotorError::invalid(
+                "gamma",
+                None,
+                gamma,
+                "large enough for A^T Wv^2 A + gamma^2 Wu^2 to be positive definite",
+            )
+        })?;
         Ok(Self {
             n,
             hessian,
+            full_factor,
             weighted_columns,
             pull,
             hessian_scale,
@@ -422,6 +435,11 @@ impl WlsProblem {
         ws: &[i8; MAX_ROTORS],
     ) -> Result<[f64; MAX_ROTORS], SingularSubproblem> {
         let n = self.n;
+        if ws.iter().take(n).all(|&w| w == 0) {
+            let mut z = *c;
+            substitute(&self.full_factor, &mut z, n);
+            return Ok(z);
+        }
         let mut m = [[0.0; MAX_ROTORS]; MAX_ROTORS];
         let mut rhs = [0.0; MAX_ROTORS];
         for (i, (((row, hrow), r), (&wi, &ci))) in m
@@ -461,6 +479,14 @@ pub(crate) fn cholesky_solve(
     b: &mut [f64; MAX_ROTORS],
     n: usize,
 ) -> Result<(), SingularSubproblem> {
+    cholesky(m, n)?;
+    substitute(m, b, n);
+    Ok(())
+}
+
+/// Overwrites the leading `n × n` block of symmetric positive definite `m` with its
+/// Cholesky factor `L` (lower triangle).
+fn cholesky(m: &mut Square, n: usize) -> Result<(), SingularSubproblem> {
     for i in 0..n {
         let (done, rest) = m.split_at_mut(i);
         let Some(row_i) = rest.first_mut() else {
@@ -484,10 +510,15 @@ pub(crate) fn cholesky_solve(
         }
         *d = s.sqrt();
     }
+    Ok(())
+}
+
+/// Solves `L Lᵀ x = b` in place with the factor `m` from [`cholesky`].
+fn substitute(m: &Square, b: &mut [f64; MAX_ROTORS], n: usize) {
     // L y = b.
     for i in 0..n {
         let (Some(row), Some(&bi)) = (m.get(i), b.get(i)) else {
-            return Err(SingularSubproblem);
+            return;
         };
         let dot: f64 = row.iter().zip(b.iter()).take(i).map(|(a, x)| a * x).sum();
         let d = row.get(i).copied().unwrap_or(1.0);
@@ -509,7 +540,6 @@ pub(crate) fn cholesky_solve(
             *x = (*x - dot) / d;
         }
     }
-    Ok(())
 }
 
 /// `WLS`: the weighted least-squares allocator with box constraints (see the module).
