@@ -23,9 +23,11 @@ __all__ = [
     "MultirotorBatch",
     "NonFiniteInputError",
     "Prioritized",
+    "PriorityMixer",
     "PseudoInverse",
     "Reachable",
     "Rotor",
+    "SequentialDesaturation",
     "TiltAllocation",
     "TiltAllocator",
     "TiltBatchAllocation",
@@ -577,6 +579,24 @@ class Prioritized(_GeneralAllocator):
     """The exact lexicographic optimum: thrust, then (L, M) along the command, then yaw."""
 
     def __new__(cls, vehicle: Multirotor) -> Prioritized: ...
+
+@final
+class PriorityMixer(_GeneralAllocator):
+    """ArduPilot's AP_MotorsMatrix::output_armed_stabilizing with physical inputs."""
+
+    def __new__(
+        cls, vehicle: Multirotor, yaw_headroom: float = 0.2, throttle_avg_max: float = 0.5
+    ) -> PriorityMixer: ...
+
+_Airmode = Literal["disabled", "roll-pitch", "roll-pitch-yaw"]
+
+@final
+class SequentialDesaturation(_GeneralAllocator):
+    """PX4's ControlAllocationSequentialDesaturation with physical inputs."""
+
+    def __new__(
+        cls, vehicle: Multirotor, airmode: _Airmode = "disabled"
+    ) -> SequentialDesaturation: ...
 
 def rate_bounds(
     previous: _ArrayLike,

@@ -9,7 +9,8 @@ use std::sync::{Mutex, MutexGuard};
 
 use multirotor_alloc::{
     allocate_batch, check_batch, Allocate, Allocation, BatchBounds, BatchOutput, Bounds, Kind,
-    Method, Multirotor, Prioritized, PseudoInverse, Setting, Wls, MAX_ROTORS,
+    Method, Multirotor, Prioritized, PriorityMixer, PseudoInverse, SequentialDesaturation, Setting,
+    Wls, MAX_ROTORS,
 };
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -347,7 +348,7 @@ impl PyMultirotorBatch {
 
     /// Checks the arrays again (Python may have changed them since) and runs `state` over
     /// `cmds` into them, in GIL-free stretches.
-    fn run<L: Law2>(
+    fn run<L: Allocate + Send>(
         &self,
         py: Python<'_>,
         state: &Mutex<State<L>>,
@@ -456,10 +457,6 @@ impl PyMultirotorBatch {
         Ok(())
     }
 }
-
-/// What `run` needs of a method.
-trait Law2: Allocate + Send {}
-impl<L: Allocate + Send> Law2 for L {}
 
 #[pymethods]
 impl PyMultirotorBatch {
@@ -659,4 +656,27 @@ least |N - N^|. The yardstick of the other methods.
 >>> r = Prioritized(quad).allocate([16.2, 0.5, 0.0, 0.3])
 >>> r.torque_limited, r.yaw_limited
 (False, True)";
+    PySequentialDesaturation, "SequentialDesaturation", SequentialDesaturation,
+    "(vehicle, airmode='disabled')",
+    "PX4's ControlAllocationSequentialDesaturation with physical inputs: the normalised
+pseudo-inverse, then thrust, roll, pitch and yaw desaturated in PX4's order, with its 15 %
+yaw margin. airmode: \"disabled\" (thrust only reduced), \"roll-pitch\" or
+\"roll-pitch-yaw\" (thrust may be raised), PX4's MC_AIRMODE 0, 1, 2. Physical commands map
+to PX4's normalised setpoints as in docs/conventions.md.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> SequentialDesaturation(quad, airmode=\"roll-pitch\").allocate([16.2, 0.0, 0.0, 0.0]).saturated
+False";
+    PyPriorityMixer, "PriorityMixer", PriorityMixer,
+    "(vehicle, yaw_headroom=0.2, throttle_avg_max=0.5)",
+    "ArduPilot's AP_MotorsMatrix::output_armed_stabilizing with physical inputs: roll and
+pitch first, yaw limited to the room left but never below yaw_headroom, everything scaled
+into range, throttle adjusted last; factors normalised from A as ArduPilot's
+normalise_rpy_factors. yaw_headroom: MOT_YAW_HEADROOM as a fraction (PWM value x 0.001);
+throttle_avg_max: the highest average throttle used to make room for attitude; both in
+[0, 1]. Per-call bounds are honoured by clipping.
+
+>>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
+>>> PriorityMixer(quad).allocate([16.2, 0.0, 0.0, 0.0]).saturated
+False";
 }

@@ -32,8 +32,10 @@ mod method;
 mod pinv;
 mod presets;
 pub mod prioritized;
+mod priority;
 mod rank;
 mod rate;
+mod sequential;
 mod vehicle;
 pub mod wls;
 
@@ -44,8 +46,10 @@ pub use method::{Kind, Method, Setting, Spec};
 pub use pinv::PseudoInverse;
 pub use presets::Frame;
 pub use prioritized::Prioritized;
+pub use priority::PriorityMixer;
 pub use rank::{prioritized_inverse, PrioritizedInverse, RANK_TOLERANCE};
 pub use rate::{rate_bounds, RateBounds};
+pub use sequential::{Airmode, SequentialDesaturation, MINIMUM_YAW_MARGIN};
 pub use vehicle::{Multirotor, MAX_ROTORS};
 pub use wls::Wls;
 

@@ -4,11 +4,13 @@
 use crate::vehicle::{Multirotor, MAX_ROTORS};
 
 /// An axis is lost when the part of its row of `A` that the rows before it (priority
-/// `T > L > M > N`) cannot produce is below this fraction of the row's norm: it then has
-/// less than 0.1 % of its own authority left, and inverting it would multiply its gains by
-/// 1000 or more. Structurally singular matrices (two opposite hexacopter rotors failed, one
-/// quadrotor rotor failed) leave only rounding, ~1e-16.
-pub const RANK_TOLERANCE: f64 = 1e-3;
+/// `T > L > M > N`) cannot produce is below this fraction of the row's norm. Inverting such
+/// an axis multiplies every gain, thrust's included, by about `2.3/residual` (measured on a
+/// quad × with one weak rotor and a hexacopter with a weak opposite pair): with 0.25 no gain
+/// exceeds about 9× the healthy vehicle's, where a plain pseudo-inverse reaches 100× at 1 %
+/// effectiveness. Healthy frames have residuals of 0.8 to 1; a quad loses yaw below about
+/// 11 % effectiveness of one rotor.
+pub const RANK_TOLERANCE: f64 = 0.25;
 
 /// `u = P v` solving the kept rows of `A u = v` exactly with least `‖u‖₂`, and which axes
 /// were dropped.
@@ -32,7 +34,11 @@ fn dot(a: &[f64; MAX_ROTORS], b: &[f64; MAX_ROTORS]) -> f64 {
 /// lower triangular, and `A_k⁺ = Qᵀ R⁻¹`. Finite work, no iteration: unaffected by repeated
 /// singular values (the quad ×), and thrust, first, is always kept if `A` has any thrust.
 pub fn prioritized_inverse(veh: &Multirotor) -> PrioritizedInverse {
-    let a = veh.effectiveness();
+    inverse_of(veh.effectiveness(), veh.n())
+}
+
+/// [`prioritized_inverse`] of any `4 × n` matrix (columns past `n` ignored).
+pub(crate) fn inverse_of(a: &[[f64; MAX_ROTORS]; 4], n: usize) -> PrioritizedInverse {
     let mut q = [[0.0; MAX_ROTORS]; 4];
     // r[i][k]: coefficient of basis vector k in row i (lower triangular over kept rows).
     let mut r = [[0.0; 4]; 4];
@@ -88,7 +94,7 @@ pub fn prioritized_inverse(veh: &Multirotor) -> PrioritizedInverse {
                 *yi = (rhs - known) / diag;
             }
         }
-        for (j, g) in gains.iter_mut().enumerate().take(veh.n()) {
+        for (j, g) in gains.iter_mut().enumerate().take(n) {
             let value: f64 = q
                 .iter()
                 .zip(&y)
