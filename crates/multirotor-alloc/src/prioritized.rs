@@ -15,7 +15,9 @@
 //! and rows to their attainable range, so the solver sees O(1) data. A held value is held
 //! to within `HOLD` of its row's range (a band, not an equality, so that a later stage
 //! always has an interior and an earlier stage's solver tolerance cannot make it
-//! infeasible).
+//! infeasible). The answer is then polished: the axes a stage met are made exact to
+//! rounding by a least-norm step of the inputs strictly inside their bounds, so the result
+//! flags (at 1e-9 of the reach) tell produced from limited as for the exact methods.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
