@@ -31,11 +31,13 @@ mod error;
 mod method;
 mod pinv;
 mod presets;
+pub mod prioritized;
 mod priority;
 mod rank;
 mod rate;
 mod sequential;
 mod vehicle;
+pub mod wls;
 
 pub use allocate::{axis_flags, Allocate, Allocation, AxisFlags, Bounds, Law, FLAG_TOLERANCE};
 pub use batch::{allocate_batch, check_batch, BatchBounds, BatchOutput};
@@ -43,11 +45,13 @@ pub use error::MultirotorError;
 pub use method::{Kind, Method, Setting, Spec};
 pub use pinv::PseudoInverse;
 pub use presets::Frame;
+pub use prioritized::Prioritized;
 pub use priority::PriorityMixer;
 pub use rank::{prioritized_inverse, PrioritizedInverse, RANK_TOLERANCE};
 pub use rate::{rate_bounds, RateBounds};
 pub use sequential::{Airmode, SequentialDesaturation, MINIMUM_YAW_MARGIN};
 pub use vehicle::{Multirotor, MAX_ROTORS};
+pub use wls::Wls;
 
 /// Names of the four axes of `v`, in order.
 pub const AXES: [&str; 4] = ["T", "L", "M", "N"];
