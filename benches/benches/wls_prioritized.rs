@@ -1,6 +1,6 @@
 //! `WLS` against the `wls-alloc` crate on wls-alloc's own benchmark problem (its
 //! `benches/solver.rs`, `hex_6x4`: cold start at `u = 0.5`, `imax = 100`) and on a warm
-//! stream of its 1000 regression commands; `Prioritized` against one Clarabel solve of its
+//! stream of 1000 commands over its regression suite's range; `Prioritized` against one Clarabel solve of its
 //! roll/pitch program on the Table 1 hexacopter.
 
 use alloc_benches::{hexa_commands, OneClarabelSolve};
@@ -30,17 +30,25 @@ const WU: [f32; 6] = [
 ];
 const V: [f32; 4] = [-17.588_512, 0.817_079, -0.943_119, -0.574_301];
 
+/// 1000 commands over the range of wls-alloc's regression suite (thrust −45…−10 in its
+/// `G`'s units, roll and pitch ±3.5, yaw ±0.6), from a fixed linear congruential sequence
+/// (the suite's own file is not ours to ship; the timing needs only commands like its).
 fn regression_commands() -> Vec<[f64; 4]> {
-    include_str!("../../crates/multirotor-alloc/tests/data/wls_alloc_cases.txt")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| {
-            let x: Vec<f64> = l
-                .split_whitespace()
-                .take(4)
-                .map(|t| t.parse().unwrap())
-                .collect();
-            [x[0], x[1], x[2], x[3]]
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..1000)
+        .map(|_| {
+            [
+                -10.0 - 35.0 * uniform(),
+                3.5 * (2.0 * uniform() - 1.0),
+                3.5 * (2.0 * uniform() - 1.0),
+                0.6 * (2.0 * uniform() - 1.0),
+            ]
         })
         .collect()
 }

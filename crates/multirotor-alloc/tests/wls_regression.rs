@@ -1,11 +1,14 @@
 //! wls-alloc's regression suite reproduced in double precision, with `wls-alloc` itself
 //! (single precision) run alongside as an oracle.
 //!
-//! The 1000 cases (wls-alloc's `tests/regression`, from ActiveSetCtlAlloc's
+//! The 1000 cases of wls-alloc's `tests/regression` (from ActiveSetCtlAlloc's
 //! `test_cases.h`) share one hexacopter `G`, `W_v`, `W_u`, bounds `[0, 1]`, `u_pref = 0`
-//! and a cold start at `u = 0.5`; `tests/data/wls_alloc_cases.txt` holds each command
-//! and the C implementation's solution. wls-alloc's own tests hold its solutions to the C
-//! ones within `1e-4`.
+//! and a cold start at `u = 0.5`. Those files are not ours to ship, so they are read at
+//! test time from a checkout of wls-alloc named by `WLS_ALLOC_REPO` (its
+//! `tests/regression/c_test_cases.rs` and `c_ref.rs`: each command and the C
+//! implementation's solution). Without it the same problem is posed on 1000 commands drawn
+//! here over the suite's range, and `wls-alloc` (a dev-dependency) is the only reference.
+//! wls-alloc's own tests hold its solutions to the C ones within `1e-4`.
 //!
 //! Tolerances, and why: wls-alloc and the C code run in f32 and stop on an absolute
 //! `1e-4` (`CONSTR_TOL`) both for bound violations and for the sign of the multipliers,
@@ -41,22 +44,77 @@ const TOL_U: f64 = 1e-4;
 
 struct Case {
     v: [f64; 4],
-    c_ref: [f64; 6],
+    /// The C implementation's solution, when read from the upstream suite.
+    c_ref: Option<[f64; 6]>,
+}
+
+/// The numbers of the `field: [ ... ]` list of every instance in `text`, in order (an
+/// instance starts with `block`, indented, unlike the struct declaration).
+fn lists(text: &str, block: &str, field: &str) -> Vec<Vec<f64>> {
+    let key = format!(" {field}: [");
+    text.split(block)
+        .skip(1)
+        .map(|chunk| {
+            let start = chunk.find(&key).expect(field) + key.len();
+            let end = start + chunk[start..].find(']').expect("]");
+            chunk[start..end]
+                .split(',')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(|t| t.parse().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+/// The upstream cases from `WLS_ALLOC_REPO`, if set.
+fn upstream_cases() -> Option<Vec<Case>> {
+    let root = std::path::PathBuf::from(std::env::var_os("WLS_ALLOC_REPO")?);
+    let dir = root.join("tests/regression");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).expect(name);
+    let commands = lists(&read("c_test_cases.rs"), "    TestCase {", "v");
+    let solutions = lists(&read("c_ref.rs"), "    CRef {", "us");
+    assert_eq!(commands.len(), solutions.len());
+    Some(
+        commands
+            .iter()
+            .zip(&solutions)
+            .map(|(v, us)| Case {
+                v: core::array::from_fn(|i| v[i]),
+                c_ref: Some(core::array::from_fn(|i| us[i])),
+            })
+            .collect(),
+    )
+}
+
+/// 1000 commands over the suite's range (thrust −45…−10 N in its `G`'s units, torques
+/// ±3.5, yaw ±0.6), from a fixed linear congruential sequence.
+fn generated_cases() -> Vec<Case> {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..1000)
+        .map(|_| Case {
+            v: [
+                -10.0 - 35.0 * uniform(),
+                3.5 * (2.0 * uniform() - 1.0),
+                3.5 * (2.0 * uniform() - 1.0),
+                0.6 * (2.0 * uniform() - 1.0),
+            ],
+            c_ref: None,
+        })
+        .collect()
 }
 
 fn cases() -> Vec<Case> {
-    let text = include_str!("data/wls_alloc_cases.txt");
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| {
-            let x: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
-            assert_eq!(x.len(), 11, "{l}");
-            Case {
-                v: [x[0], x[1], x[2], x[3]],
-                c_ref: core::array::from_fn(|i| x[4 + i]),
-            }
-        })
-        .collect()
+    upstream_cases().unwrap_or_else(|| {
+        eprintln!("WLS_ALLOC_REPO unset: generated commands, wls-alloc as the only reference");
+        generated_cases()
+    })
 }
 
 fn columns() -> Vec<[f64; 4]> {
@@ -137,10 +195,14 @@ fn every_regression_case_matches_the_c_reference_and_wls_alloc() {
         );
         assert_eq!(stats.exit_code, wls_alloc::ExitCode::Success, "case {k}");
         let uo: [f64; 6] = core::array::from_fn(|i| f64::from(o.solution()[i]));
-        for (label, reference, worst) in [
+        let references = [
             ("C", case.c_ref, &mut worst_c),
-            ("wls-alloc", uo, &mut worst_o),
-        ] {
+            ("wls-alloc", Some(uo), &mut worst_o),
+        ];
+        for (label, reference, worst) in references {
+            let Some(reference) = reference else {
+                continue;
+            };
             let d = u
                 .iter()
                 .zip(&reference)
