@@ -1470,7 +1470,9 @@ def tilt_settings_body(vehicle, thrust_set, facets, settings_) -> None:
     }
     whys = [bad_vehicle] + [reading(rules[k], x)[1] for k, x in kwargs.items() if k in rules]
     # Facets apply to the polytope only: with the cone (the default) they are refused.
-    if kwargs.get("facets") is not None and kwargs.get("thrust_set") != "polytope":
+    thrust_set_ = kwargs.get("thrust_set")
+    polytope = isinstance(thrust_set_, str) and thrust_set_ == "polytope"
+    if kwargs.get("facets") is not None and not polytope:
         whys.append(f"facets = {kwargs['facets']!r} without thrust_set='polytope'")
     for cls in (alloc.TiltAllocator, alloc.TiltRelaxed):
         name = cls.__name__

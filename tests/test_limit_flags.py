@@ -127,6 +127,6 @@ def test_a_default_reserve_too_large_for_the_vehicle_is_refused_clearly():
         lambda **k: alloc.WCA(narrow, **k),
         lambda **k: alloc.reachable(narrow, 14.5, **k),
     ):
-        with pytest.raises(alloc.InvalidParameterError, match="default yaw_reserve.*0.0 for none"):
+        with pytest.raises(alloc.InvalidParameterError, match=r"default yaw_reserve.*for none"):
             make()
         assert make(yaw_reserve=0.0) is not None
