@@ -453,6 +453,7 @@ impl SettingsArgs<'_, '_> {
             shortcut: given(self.shortcut).map_or(Ok(d.shortcut), |s| flag(s, "shortcut"))?,
             refinement: given(self.refinement)
                 .map_or(Ok(d.refinement), |s| flag(s, "refinement"))?,
+            active_set: d.active_set,
         })
     }
 }

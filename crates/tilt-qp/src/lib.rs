@@ -22,6 +22,7 @@
 // `max(lo).min(hi)` on purpose: unlike `clamp` it maps NaN into range, never out of it.
 #![allow(clippy::manual_clamp)]
 
+mod active_set;
 mod allocator;
 mod error;
 mod problem;

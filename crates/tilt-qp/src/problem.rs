@@ -5,6 +5,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DMatrix;
 
+use crate::active_set::{ActiveSet, ActiveSetStatus};
 use crate::error::TiltError;
 use crate::sets::{half_planes, ThrustSet};
 use crate::settings::TiltSettings;
@@ -105,6 +106,67 @@ impl Conic {
     }
 }
 
+/// The active-set solver for a polytope program (`None` for the cone, when switched off,
+/// or when `H` cannot be inverted: then Clarabel alone), with `H⁻¹` from `hessian`.
+fn active_set_for(
+    vehicle: &TiltRotorVehicle,
+    settings: &TiltSettings,
+    hessian: &DMatrix<f64>,
+    equalities: Vec<f64>,
+) -> Option<ActiveSet> {
+    if !settings.active_set || settings.thrust_set == ThrustSet::Soc {
+        return None;
+    }
+    let hinv = hessian.clone().cholesky()?.inverse();
+    if !hinv.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let planes: Vec<_> = vehicle
+        .rotors()
+        .iter()
+        .map(|r| half_planes(r, settings.thrust_set))
+        .collect();
+    let scale = variable_limits(vehicle)
+        .iter()
+        .fold(0.0f64, |m, t| m.max(*t));
+    // Symmetric: row-major is column-major.
+    Some(ActiveSet::new(
+        hessian.iter().copied().collect(),
+        hinv.iter().copied().collect(),
+        equalities,
+        &planes,
+        scale,
+    ))
+}
+
+/// Runs the active-set solver if there is one: its status and iterations, or `None` when
+/// Clarabel must solve (no solver, or it failed).
+fn run_active_set(
+    solver: Option<&mut ActiveSet>,
+    c: &[f64],
+    e: &[f64],
+) -> Option<(SolverStatus, u32)> {
+    let (status, iterations) = solver?.solve(c, e);
+    let status = match status {
+        ActiveSetStatus::Optimal => SolverStatus::Solved,
+        ActiveSetStatus::Infeasible => SolverStatus::PrimalInfeasible,
+        ActiveSetStatus::Failed => return None,
+    };
+    Some((status, iterations))
+}
+
+/// The outcome of an active-set solve that ran.
+fn active_outcome(
+    solver: Option<&ActiveSet>,
+    (status, iterations): (SolverStatus, u32),
+) -> Outcome<'_> {
+    Outcome {
+        status,
+        x: solver.map_or(&[][..], ActiveSet::x),
+        iterations,
+    }
+}
+
 /// Column-wise `(row, value)` lists to CSC, keeping every listed entry (zeros too) so the
 /// pattern never changes.
 fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
@@ -184,6 +246,9 @@ fn check_bound(name: &'static str, bound: f64) -> Result<(), TiltError> {
 #[derive(Debug)]
 pub(crate) struct ExactProblem {
     conic: Conic,
+    active: Option<ActiveSet>,
+    /// The active set's linear term `−2λ x_prev`.
+    c: Vec<f64>,
     /// `D = diag(w_i + λ)`.
     diagonal: Vec<f64>,
     smoothing: f64,
@@ -227,14 +292,33 @@ impl ExactProblem {
             .collect();
         let p = csc(2 * n, &p_columns);
         let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 6)?;
+        let hessian = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            2 * n,
+            diagonal.iter().map(|d| 2.0 * d),
+        ));
+        let gamma_rows = vehicle
+            .effectiveness()
+            .transpose()
+            .iter()
+            .copied()
+            .collect();
         Ok(Self {
             conic,
+            active: active_set_for(vehicle, settings, &hessian, gamma_rows),
+            c: vec![0.0; 2 * n],
             diagonal,
             smoothing: lambda,
         })
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {
+        let lambda = self.smoothing;
+        for (c, p) in self.c.iter_mut().zip(previous) {
+            *c = -2.0 * lambda * p;
+        }
+        if let Some(ran) = run_active_set(self.active.as_mut(), &self.c, u) {
+            return active_outcome(self.active.as_ref(), ran);
+        }
         if self.smoothing > 0.0 {
             let lambda = self.smoothing;
             self.conic.set_q(previous.iter().map(|x| -2.0 * lambda * x));
@@ -263,6 +347,9 @@ impl ExactProblem {
 #[derive(Debug)]
 pub(crate) struct RelaxedProblem {
     conic: Conic,
+    active: Option<ActiveSet>,
+    /// The active set's linear term `q`, unscaled.
+    c: Vec<f64>,
     /// `P`, dense, for the objective.
     hessian: DMatrix<f64>,
     /// Rows of `−2 Γᵀ W²`, so that `q = −2 Γᵀ W² u − 2λ x_prev`.
@@ -357,6 +444,8 @@ impl RelaxedProblem {
         let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
         Ok(Self {
             conic,
+            active: active_set_for(vehicle, settings, &hessian, Vec::new()),
+            c: vec![0.0; 2 * n],
             hessian,
             q_of_u,
             smoothing: lambda,
@@ -378,6 +467,12 @@ impl RelaxedProblem {
             *qj = tracking - 2.0 * lambda * (p / sigma);
         }
         self.sigma = sigma;
+        for (c, q) in self.c.iter_mut().zip(&self.q_unit) {
+            *c = sigma * q;
+        }
+        if let Some(ran) = run_active_set(self.active.as_mut(), &self.c, &[]) {
+            return active_outcome(self.active.as_ref(), ran);
+        }
         // q / scale = (σ / scale) q_unit with scale = max(1, σ |q_unit|∞ / q_reference),
         // written so that neither factor overflows.
         let largest = self.q_unit.iter().fold(0.0f64, |m, q| m.max(q.abs()));

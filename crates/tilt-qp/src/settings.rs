@@ -38,6 +38,10 @@ pub struct TiltSettings {
     /// regularised systems it leaves the iteration count and the accuracy the tests demand
     /// unchanged and costs about a third of the solve time (BENCHMARKS.md).
     pub refinement: bool,
+    /// Solve the polytope programs with the dense dual active-set method (warm-started from
+    /// the last call, Clarabel only when it fails); false: Clarabel alone. The cone always
+    /// uses Clarabel.
+    pub active_set: bool,
 }
 
 impl Default for TiltSettings {
@@ -53,6 +57,7 @@ impl Default for TiltSettings {
             time_limit: f64::INFINITY,
             shortcut: true,
             refinement: false,
+            active_set: true,
         }
     }
 }
