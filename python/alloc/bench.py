@@ -3,7 +3,9 @@ in the same run, written to a markdown table and a JSON file.
 
 Peers: the NumPy reference of this package, the least a NumPy user would write
 (`pinv @ v`, then clip), Clarabel's own Python bindings on the same vectoring-rotor program
-built once with only `b` updated, and cvxpy with a parametrised problem.
+built once with only `b` updated, cvxpy with a parametrised problem, and for the polytope
+program DAQP (cold, as its Python API solves), OSQP (set up once, warm) and, if installed by
+hand, quadprog (GPL: never a dependency) and ProxQP.
 """
 
 from __future__ import annotations
@@ -240,6 +242,218 @@ def tilt_peers(samples: int = 1000, repeat: int = 3) -> list[dict[str, Any]]:
     return out
 
 
+def polytope_program(vehicle: alloc.TiltRotorVehicle, facets: int) -> tuple[Any, ...]:
+    """Problem 2 on the polytope set, dense: min xᵀx s.t. Γ x = u, A x ≤ b (the wedge, the
+    floor and the chords of `TiltAllocator(thrust_set="polytope")`)."""
+    n = vehicle.n
+    rows, bounds = [], []
+    for i, r in enumerate(vehicle.rotors):
+        t = math.tan(r.tilt_max)
+        planes = [([1.0, -t], 0.0), ([-1.0, -t], 0.0), ([0.0, -1.0], -r.kf * r.omega_min**2)]
+        half = r.tilt_max / facets
+        reach = r.kf * r.omega_max**2 * math.cos(half)
+        for k in range(facets):
+            phi = -r.tilt_max + (2 * k + 1) * half
+            planes.append(([-math.sin(phi), math.cos(phi)], reach))
+        for a, bound in planes:
+            row = np.zeros(2 * n)
+            row[2 * i : 2 * i + 2] = a
+            rows.append(row)
+            bounds.append(bound)
+    return vehicle.effectiveness_matrix, np.array(rows), np.array(bounds)
+
+
+def _polytope_peers(
+    vehicle: alloc.TiltRotorVehicle, facets: int
+) -> list[tuple[str, Callable[[Any], Any]]]:
+    """Each peer set up for the polytope program as a user would, solving for one wrench."""
+    gamma, a_in, b_in = polytope_program(vehicle, facets)
+    n2 = gamma.shape[1]
+    peers: list[tuple[str, Callable[[Any], Any]]] = []
+    try:
+        import clarabel
+        from scipy import sparse
+
+        a_mat = sparse.csc_matrix(np.vstack([gamma, a_in]))
+        b_vec = np.concatenate([np.zeros(6), b_in])
+        cones = [clarabel.ZeroConeT(6), clarabel.NonnegativeConeT(len(b_in))]
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.presolve_enable = False
+        solver = clarabel.DefaultSolver(
+            sparse.csc_matrix(2 * np.eye(n2)), np.zeros(n2), a_mat, b_vec, cones, settings
+        )
+        b = b_vec.copy()
+
+        def clarabel_solve(u: np.ndarray) -> Any:
+            b[:6] = u
+            solver.update(b=b)
+            return solver.solve()
+
+        peers.append(("Clarabel-Python, built once, b updated (baseline)", clarabel_solve))
+    except ImportError:
+        pass
+    try:
+        import daqp
+
+        h = np.ascontiguousarray(2 * np.eye(n2))
+        f = np.zeros(n2)
+        a_all = np.ascontiguousarray(np.vstack([gamma, a_in]))
+        upper = np.concatenate([np.zeros(6), b_in])
+        lower = np.concatenate([np.zeros(6), np.full(len(b_in), -1e30)])
+        sense = np.concatenate([np.full(6, 5), np.zeros(len(b_in))]).astype(np.int32)
+
+        def daqp_solve(u: np.ndarray) -> Any:
+            upper[:6] = u
+            lower[:6] = u
+            return daqp.solve(h, f, a_all, upper, lower, sense)
+
+        peers.append(("DAQP from Python (dual active set, cold)", daqp_solve))
+    except ImportError:
+        pass
+    try:
+        import osqp
+        from scipy import sparse
+
+        a_all = sparse.csc_matrix(np.vstack([gamma, a_in]))
+        lower = np.concatenate([np.zeros(6), np.full(len(b_in), -np.inf)])
+        upper = np.concatenate([np.zeros(6), b_in])
+        prob = osqp.OSQP()
+        prob.setup(
+            sparse.csc_matrix(2 * np.eye(n2)),
+            np.zeros(n2),
+            a_all,
+            lower,
+            upper,
+            verbose=False,
+            eps_abs=1e-8,
+            eps_rel=1e-8,
+            polishing=True,
+            warm_starting=True,
+        )
+
+        def osqp_solve(u: np.ndarray) -> Any:
+            lower[:6] = u
+            upper[:6] = u
+            prob.update(l=lower, u=upper)
+            return prob.solve()
+
+        peers.append(("OSQP from Python (set up once, warm, 1e-8)", osqp_solve))
+    except ImportError:
+        pass
+    try:
+        import quadprog  # GPL: only if installed by hand, never a dependency
+
+        g = 2 * np.eye(n2)
+        c_mat = np.vstack([gamma, -a_in]).T.copy()
+        rhs = np.concatenate([np.zeros(6), -b_in])
+
+        def quadprog_solve(u: np.ndarray) -> Any:
+            rhs[:6] = u
+            try:
+                return quadprog.solve_qp(g, np.zeros(n2), c_mat, rhs, 6)
+            except ValueError:  # infeasible
+                return None
+
+        peers.append(("quadprog from Python (cold)", quadprog_solve))
+    except ImportError:
+        pass
+    return peers
+
+
+def _percentiles(t_us: np.ndarray) -> dict[str, float]:
+    return {
+        "median_us": float(np.median(t_us)),
+        "p99_us": float(np.percentile(t_us, 99)),
+        "p999_us": float(np.percentile(t_us, 99.9)),
+        "max_us": float(np.max(t_us)),
+    }
+
+
+def tilt_program_peers(samples: int = 1000, facets: int = 8) -> list[dict[str, Any]]:
+    """The polytope program path (`shortcut=False`) against peers on the same program, for
+    producible wrenches and for the same wrenches ×3 (mostly beyond reach)."""
+    vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    producible = list(producible_wrenches(vehicle, samples, seed=1))
+    saturating = [3.0 * u for u in producible]
+    rows = _polytope_peers(vehicle, facets)
+    qp = alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=facets, shortcut=False)
+    rows.insert(1, ("alloc.TiltAllocator polytope, shortcut off (active set)", qp.allocate))
+    out = []
+    for name, f in rows:
+        entry: dict[str, Any] = {"method": name}
+        for kind, inputs in (("producible", producible), ("saturating", saturating)):
+            f(inputs[0])
+            t = _per_call(f, inputs, 3) / 1e3
+            entry[f"{kind}_median_us"] = float(np.median(t))
+        out.append(entry)
+    base = out[0]
+    for entry in out:
+        for kind in ("producible", "saturating"):
+            entry[f"{kind}_ratio"] = entry[f"{kind}_median_us"] / base[f"{kind}_median_us"]
+    return out
+
+
+def control_stream(vehicle: alloc.TiltRotorVehicle, steps: int) -> np.ndarray:
+    """Smooth wrenches around hover (sums of slow sines), scaled so that about 30 % of them
+    cannot be produced."""
+    weight = 0.5 * 6 * vehicle.rotors[0].kf * vehicle.rotors[0].omega_max ** 2
+    k = np.arange(steps)[:, None]
+    rng = np.random.default_rng(7)
+    freq = rng.uniform(0.002, 0.02, (1, 6))
+    phase = rng.uniform(0, 2 * np.pi, (1, 6))
+    amp = np.array([6.0, 6.0, 10.0, 0.5, 0.5, 0.4])
+    u = amp * np.sin(2 * np.pi * freq * k + phase)
+    u[:, 2] += weight
+    return u
+
+
+def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
+    """Per-call time on the control-loop stream: p50/p99/p99.9/max after warm-up."""
+    vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    stream = list(control_stream(vehicle, steps))
+    out = []
+    for label, kwargs in (
+        ("alloc.TiltAllocator cone", {}),
+        ("alloc.TiltAllocator polytope (8)", {"thrust_set": "polytope", "facets": 8}),
+    ):
+        qp = alloc.TiltAllocator(vehicle, **kwargs)
+        statuses = [qp.allocate(u).status for u in stream[:2000]]
+        qp = alloc.TiltAllocator(vehicle, **kwargs)
+        t = _per_call(qp.allocate, stream, 1)[warmup:] / 1e3
+        row = {"method": label, **_percentiles(t)}
+        row["saturated_share"] = statuses.count("saturated") / len(statuses)
+        out.append(row)
+    try:
+        import clarabel
+
+        p_mat, q, a_mat, b_vec, n = exact_program(vehicle)
+        cones = [clarabel.ZeroConeT(6), clarabel.NonnegativeConeT(3 * n)] + [
+            clarabel.SecondOrderConeT(3)
+        ] * n
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.presolve_enable = False
+        solver = clarabel.DefaultSolver(p_mat, q, a_mat, b_vec, cones, settings)
+        b = b_vec.copy()
+
+        def clarabel_cone(u: np.ndarray) -> Any:
+            b[:6] = u
+            solver.update(b=b)
+            return solver.solve()
+
+        polytope = _polytope_peers(vehicle, 8)[0][1]
+        for label, f in (
+            ("Clarabel-Python, cone program", clarabel_cone),
+            ("Clarabel-Python, polytope (8) program", polytope),
+        ):
+            t = _per_call(f, stream[: steps // 4], 1)[warmup:] / 1e3
+            out.append({"method": label, **_percentiles(t)})
+    except ImportError:
+        pass
+    return out
+
+
 def tilt_rotor_count(
     counts: tuple[int, ...] = (4, 6, 8, 12, 16), samples: int = 400
 ) -> list[dict[str, Any]]:
@@ -260,6 +474,7 @@ def tilt_rotor_count(
             ("soc", {}),
             ("soc_no_shortcut", {"shortcut": False}),
             ("polytope8", {"thrust_set": "polytope", "facets": 8}),
+            ("polytope8_no_shortcut", {"thrust_set": "polytope", "facets": 8, "shortcut": False}),
         ):
             qp = alloc.TiltAllocator(vehicle, **kwargs)
             row[f"{label}_median_us"] = float(np.median(_per_call(qp.allocate, wrenches, 1))) / 1e3
@@ -317,13 +532,39 @@ def render(results: dict[str, Any]) -> str:
         "",
         "## Vectoring rotors, median µs per command against rotor count",
         "",
-        "| n | soc | soc, shortcut off | polytope (8) |",
-        "|---|---|---|---|",
+        "| n | soc | soc, shortcut off | polytope (8) | polytope (8), shortcut off |",
+        "|---|---|---|---|---|",
     ]
     lines += [
         f"| {r['n']} | {r['soc_median_us']:.1f} | {r['soc_no_shortcut_median_us']:.1f} | "
-        f"{r['polytope8_median_us']:.1f} |"
+        f"{r['polytope8_median_us']:.1f} | {r['polytope8_no_shortcut_median_us']:.1f} |"
         for r in results["tilt_rotor_count"]
+    ]
+    lines += [
+        "",
+        "## Vectoring rotors, n = 6, polytope (8) program only (`shortcut=False`), from Python",
+        "",
+        "| method | producible µs | × baseline | saturating (×3) µs | × baseline |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['method']} | {r['producible_median_us']:.1f} | {r['producible_ratio']:.2f} | "
+        f"{r['saturating_median_us']:.1f} | {r['saturating_ratio']:.2f} |"
+        for r in results["tilt_program_peers"]
+    ]
+    lines += [
+        "",
+        "## Vectoring rotors, n = 6, control-loop stream (smooth, around hover), per call",
+        "",
+        "| method | median µs | p99 µs | p99.9 µs | max µs | saturated |",
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['method']} | {r['median_us']:.1f} | {r['p99_us']:.1f} | {r['p999_us']:.1f} | "
+        f"{r['max_us']:.0f} | "
+        + (f"{r['saturated_share']:.0%}" if "saturated_share" in r else "")
+        + " |"
+        for r in results["tilt_stream"]
     ]
     return "\n".join(lines)
 
@@ -355,6 +596,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
         ("soc", "soc"),
         ("soc_no_shortcut", "soc, shortcut off"),
         ("polytope8", "polytope (8)"),
+        ("polytope8_no_shortcut", "polytope (8), shortcut off"),
     ):
         b.plot(ns, [r[f"{key}_median_us"] for r in counts], "o-", label=label)
     b.set_xlabel("rotors n")
@@ -382,6 +624,10 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
     results["tilt_rotor_count"] = tilt_rotor_count(
         (4, 6) if quick else (4, 6, 8, 12, 16), samples=30 if quick else 400
     )
+    print("vectoring rotors, polytope program against DAQP, OSQP, Clarabel-Python …")
+    results["tilt_program_peers"] = tilt_program_peers(samples=50 if quick else 1000)
+    print("vectoring rotors, control-loop stream …")
+    results["tilt_stream"] = tilt_stream(steps=2000 if quick else 20_000)
     (folder / "bench.json").write_text(json.dumps(results, indent=2))
     table = render(results)
     (folder / "bench.md").write_text(table + "\n")

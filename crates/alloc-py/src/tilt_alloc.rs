@@ -43,7 +43,7 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
 /// previous command is kept); cost: the objective of the program that ran, at the returned
 /// thrusts (0 for the pseudo-inverse; ±inf where that value is beyond the float range, for
-/// wrenches near 1.8e308; never NaN); iterations: interior-point iterations; violations:
+/// wrenches near 1.8e308; never NaN); iterations: solver iterations; violations:
 /// speed/tilt bounds the raw output violated before the final clip.
 #[pyclass(frozen, name = "TiltAllocation", module = "alloc._alloc")]
 pub(crate) struct PyTiltAllocation(TiltAllocation);
@@ -84,7 +84,7 @@ impl PyTiltAllocation {
     fn cost(&self) -> f64 {
         self.0.cost
     }
-    /// Interior-point iterations, all solves together.
+    /// Solver iterations (interior-point or active-set), all solves together.
     #[getter]
     fn iterations(&self) -> u32 {
         self.0.iterations

@@ -97,7 +97,8 @@ pub struct TiltAllocation {
     ///
     /// Never NaN.
     pub cost: f64,
-    /// Interior-point iterations, all solves together.
+    /// Solver iterations (interior-point, or active-set for polytope sets), all solves
+    /// together.
     pub iterations: u32,
     /// Speed and tilt bounds the method's raw output violated before the final clip
     /// (0 for the optimisation methods up to the solver tolerance).
