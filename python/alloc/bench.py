@@ -297,7 +297,7 @@ def _polytope_peers(
         import daqp
 
         h = np.ascontiguousarray(2 * np.eye(n2))
-        f = np.zeros(n2)
+        f_daqp = np.zeros(n2)
         a_all = np.ascontiguousarray(np.vstack([gamma, a_in]))
         upper = np.concatenate([np.zeros(6), b_in])
         lower = np.concatenate([np.zeros(6), np.full(len(b_in), -1e30)])
@@ -306,7 +306,7 @@ def _polytope_peers(
         def daqp_solve(u: np.ndarray) -> Any:
             upper[:6] = u
             lower[:6] = u
-            return daqp.solve(h, f, a_all, upper, lower, sense)
+            return daqp.solve(h, f_daqp, a_all, upper, lower, sense)
 
         peers.append(("DAQP from Python (dual active set, cold)", daqp_solve))
     except ImportError:
@@ -315,16 +315,16 @@ def _polytope_peers(
         import osqp
         from scipy import sparse
 
-        a_all = sparse.csc_matrix(np.vstack([gamma, a_in]))
-        lower = np.concatenate([np.zeros(6), np.full(len(b_in), -np.inf)])
-        upper = np.concatenate([np.zeros(6), b_in])
+        a_osqp = sparse.csc_matrix(np.vstack([gamma, a_in]))
+        l_osqp = np.concatenate([np.zeros(6), np.full(len(b_in), -np.inf)])
+        u_osqp = np.concatenate([np.zeros(6), b_in])
         prob = osqp.OSQP()
         prob.setup(
             sparse.csc_matrix(2 * np.eye(n2)),
             np.zeros(n2),
-            a_all,
-            lower,
-            upper,
+            a_osqp,
+            l_osqp,
+            u_osqp,
             verbose=False,
             eps_abs=1e-8,
             eps_rel=1e-8,
@@ -333,9 +333,9 @@ def _polytope_peers(
         )
 
         def osqp_solve(u: np.ndarray) -> Any:
-            lower[:6] = u
-            upper[:6] = u
-            prob.update(l=lower, u=upper)
+            l_osqp[:6] = u
+            u_osqp[:6] = u
+            prob.update(l=l_osqp, u=u_osqp)
             return prob.solve()
 
         peers.append(("OSQP from Python (set up once, warm, 1e-8)", osqp_solve))
@@ -402,7 +402,7 @@ def control_stream(vehicle: alloc.TiltRotorVehicle, steps: int) -> np.ndarray:
     rng = np.random.default_rng(7)
     freq = rng.uniform(0.002, 0.02, (1, 6))
     phase = rng.uniform(0, 2 * np.pi, (1, 6))
-    amp = np.array([6.0, 6.0, 10.0, 0.5, 0.5, 0.4])
+    amp = np.array([8.5, 8.5, 14.0, 0.7, 0.7, 0.55])
     u = amp * np.sin(2 * np.pi * freq * k + phase)
     u[:, 2] += weight
     return u

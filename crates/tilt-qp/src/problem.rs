@@ -149,8 +149,10 @@ fn run_active_set(
     let (status, iterations) = solver?.solve(c, e);
     let status = match status {
         ActiveSetStatus::Optimal => SolverStatus::Solved,
-        ActiveSetStatus::Infeasible => SolverStatus::PrimalInfeasible,
-        ActiveSetStatus::Failed => return None,
+        // C holds the upright thrust: without equalities a claim of infeasibility is
+        // rounding (huge commands), and Clarabel, which scales them, decides.
+        ActiveSetStatus::Infeasible if !e.is_empty() => SolverStatus::PrimalInfeasible,
+        ActiveSetStatus::Infeasible | ActiveSetStatus::Failed => return None,
     };
     Some((status, iterations))
 }
