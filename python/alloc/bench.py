@@ -413,13 +413,16 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
     vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
     stream = list(control_stream(vehicle, steps))
     out = []
-    for label, kwargs in (
-        ("alloc.TiltAllocator cone", {}),
-        ("alloc.TiltAllocator polytope (8)", {"thrust_set": "polytope", "facets": 8}),
+    for label, make in (
+        ("alloc.TiltAllocator cone", lambda: alloc.TiltAllocator(vehicle)),
+        (
+            "alloc.TiltAllocator polytope (8)",
+            lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=8),
+        ),
     ):
-        qp = alloc.TiltAllocator(vehicle, **kwargs)
+        qp = make()
         statuses = [qp.allocate(u).status for u in stream[:2000]]
-        qp = alloc.TiltAllocator(vehicle, **kwargs)
+        qp = make()
         t = _per_call(qp.allocate, stream, 1)[warmup:] / 1e3
         row = {"method": label, **_percentiles(t)}
         row["saturated_share"] = statuses.count("saturated") / len(statuses)
