@@ -339,6 +339,9 @@ impl ExactProblem {
     }
 }
 
+/// Commands up to this multiple of the vehicle's reach go to the fallback's active set.
+const ACTIVE_SET_REACH: f64 = 100.0;
+
 /// The bounded fallback and the relaxed allocator: min `|W (Γ x − u)|² + ρ Σ w_i |f_i|²
 /// (+ λ |x − x_prev|²)` s.t. `x ∈ C`, as Clarabel's `½ xᵀ P x + qᵀ x` with
 /// `P = 2 (Γᵀ W² Γ + ρ diag(w) + λ I)` and `q = −2 Γᵀ W² u − 2λ x_prev` (the objective less
@@ -352,6 +355,8 @@ pub(crate) struct RelaxedProblem {
     active: Option<ActiveSet>,
     /// The active set's linear term `q`, unscaled.
     c: Vec<f64>,
+    /// The largest component of any wrench the vehicle can produce.
+    reach: f64,
     /// `P`, dense, for the objective.
     hessian: DMatrix<f64>,
     /// Rows of `−2 Γᵀ W²`, so that `q = −2 Γᵀ W² u − 2λ x_prev`.
@@ -448,6 +453,7 @@ impl RelaxedProblem {
             conic,
             active: active_set_for(vehicle, settings, &hessian, Vec::new()),
             c: vec![0.0; 2 * n],
+            reach: vehicle.max_wrench().iter().fold(0.0f64, |m, r| m.max(*r)),
             hessian,
             q_of_u,
             smoothing: lambda,
@@ -472,7 +478,10 @@ impl RelaxedProblem {
         for (c, q) in self.c.iter_mut().zip(&self.q_unit) {
             *c = sigma * q;
         }
-        if let Some(ran) = run_active_set(self.active.as_mut(), &self.c, &[]) {
+        // The dual method's x = x_free − H⁻¹ Aᵀ λ carries rounding of order ε |x_free|, and
+        // |x_free| grows with |u|: far beyond reach Clarabel, which rescales, solves.
+        let moderate = sigma <= ACTIVE_SET_REACH * self.reach;
+        if let Some(ran) = run_active_set(self.active.as_mut().filter(|_| moderate), &self.c, &[]) {
             return active_outcome(self.active.as_ref(), ran);
         }
         // q / scale = (σ / scale) q_unit with scale = max(1, σ |q_unit|∞ / q_reference),

@@ -141,23 +141,29 @@ fn active_set_matches_clarabel_on_polytope_programs() {
     );
 }
 
-/// Commands ~1e9 beyond reach (from the Python suite's wild wrenches) once made the
-/// fallback's active set claim infeasibility through rounding; they saturate.
+/// Commands ~1e8 beyond reach (from the Python suite's wild wrenches) once made the
+/// fallback's active set claim infeasibility, or miss a bound, through rounding; they
+/// saturate within every bound.
 #[test]
 fn huge_commands_saturate_on_polytopes() {
     let vehicle = TiltRotorVehicle::nery_bezerra_santos().unwrap();
-    let settings = TiltSettings::default().with_thrust_set(ThrustSet::Polytope { facets: 4 });
-    for u in [
-        [-5.79e7, -6.33e8, -7.06e7, -3.12e8, -1.41e8, 6.16e8],
-        [-3.09e8, 2.32e7, -5.24e8, 9.35e7, -5.22e8, -9.57e8],
-        [-2.39e8, 2.38e8, -1.25e8, 7.93e8, 3.30e8, -1.29e9],
-    ] {
-        let mut qp = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
-        let r = qp.allocate(&u).unwrap();
-        assert_eq!(
-            (r.status, r.violations),
-            (TiltStatus::Saturated, 0),
-            "{u:?}"
-        );
+    for facets in [1, 2, 4] {
+        let settings = TiltSettings::default().with_thrust_set(ThrustSet::Polytope { facets });
+        for u in [
+            [-5.79e7, -6.33e8, -7.06e7, -3.12e8, -1.41e8, 6.16e8],
+            [-3.09e8, 2.32e7, -5.24e8, 9.35e7, -5.22e8, -9.57e8],
+            [-2.39e8, 2.38e8, -1.25e8, 7.93e8, 3.30e8, -1.29e9],
+            [4.26e7, 8.70e7, 3.25e7, -1.56e7, -9.17e7, -1.35e7],
+            [-4.11e7, 2.26e7, 3.22e7, 4.26e7, -7.21e7, -4.65e7],
+        ] {
+            let mut qp = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
+            let r = qp.allocate(&u).unwrap();
+            let what = format!("facets = {facets}, {u:?}");
+            assert_eq!(
+                (r.status, r.violations),
+                (TiltStatus::Saturated, 0),
+                "{what}"
+            );
+        }
     }
 }
