@@ -2,13 +2,9 @@
 
 use tilt_qp::{ThrustSet, TiltAllocate, TiltAllocator, TiltRotorVehicle, TiltSettings, TiltStatus};
 
-/// Commands compared in all (spread over the vehicles and sets below); a fifth of them in
-/// debug builds, where Clarabel at a tight tolerance is ten times slower.
-const COMMANDS: usize = if cfg!(debug_assertions) {
-    2_000
-} else {
-    10_000
-};
+/// Commands compared in all (spread over the vehicles and sets below); 600 in debug builds,
+/// where Clarabel at a tight tolerance is ten times slower.
+const COMMANDS: usize = if cfg!(debug_assertions) { 600 } else { 10_000 };
 
 /// xorshift64*: reproducible draws without a dependency.
 struct Draws(u64);
