@@ -42,8 +42,8 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// achieved: the wrench Γ x they produce, [fx, fy, fz, tx, ty, tz]; status: "solved",
 /// "saturated" (not producible: the closest wrench in the fallback's weighted sense, or by
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
-/// previous command is kept); iterations: interior-point iterations; violations: speed/tilt
-/// bounds the raw output violated before the final clip.
+/// previous command is kept); iterations: solver iterations (interior-point or active-set);
+/// violations: speed/tilt bounds the raw output violated before the final clip.
 ///
 /// wrench_error: |W (Γx − u)|, the 2-norm of the weighted residual at the returned thrusts,
 /// W the allocator's wrench_weights: the one measure comparable across methods.
@@ -105,7 +105,7 @@ impl PyTiltAllocation {
     fn wrench_error(&self) -> f64 {
         self.0.wrench_error
     }
-    /// Interior-point iterations, all solves together.
+    /// Solver iterations (interior-point or active-set), all solves together.
     #[getter]
     fn iterations(&self) -> u32 {
         self.0.iterations
@@ -716,6 +716,7 @@ impl SettingsArgs<'_, '_> {
             shortcut: given(self.shortcut).map_or(Ok(d.shortcut), |s| flag(s, "shortcut"))?,
             refinement: given(self.refinement)
                 .map_or(Ok(d.refinement), |s| flag(s, "refinement"))?,
+            active_set: d.active_set,
         })
     }
 }
