@@ -58,6 +58,7 @@ def _bench_results():
             "soc_median_us": 20.0,
             "soc_no_shortcut_median_us": 40.0,
             "polytope8_median_us": 30,
+            "polytope8_no_shortcut_median_us": 10.0,
         }
         for n in (4, 6)
     ]
