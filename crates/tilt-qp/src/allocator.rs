@@ -280,6 +280,32 @@ pub trait TiltAllocate {
     /// allocator's first call gives. Not for the hot path (it may rebuild the programs).
     fn reset(&mut self);
 
+    /// Whether every command's result is independent of the commands before it (no
+    /// smoothing toward the previous command), so that a batch may be split over threads.
+    fn rows_independent(&self) -> bool;
+
+    /// A fresh allocator with this one's vehicle and settings (one more state for a split
+    /// batch), sharing nothing with it.
+    fn fork(&self) -> Result<Self, TiltError>
+    where
+        Self: Sized;
+
+    /// Forgets the previous command only (cheap, unlike [`reset`](Self::reset)): the kept
+    /// command becomes the upright start, what a failed solve then returns.
+    fn forget_command(&mut self);
+
+    /// One row of a batch whose rows are independent: [`allocate_into`](Self::allocate_into)
+    /// after [`forget_command`](Self::forget_command), so that the result (even a failed
+    /// solve's) does not depend on the rows before it.
+    fn allocate_row_into(
+        &mut self,
+        u: &[f64; 6],
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
+        self.forget_command();
+        self.allocate_into(u, out)
+    }
+
     /// Allocates `u` into `out` (sized for this vehicle by [`TiltAllocation::new`]; resized
     /// if not), reusing its buffers.
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
@@ -465,6 +491,18 @@ impl TiltAllocate for TiltAllocator {
         self.settings.thrust_set
     }
 
+    fn rows_independent(&self) -> bool {
+        self.settings.smoothing == 0.0
+    }
+
+    fn fork(&self) -> Result<Self, TiltError> {
+        Self::new(self.vehicle.clone(), self.settings.clone())
+    }
+
+    fn forget_command(&mut self) {
+        self.memory.reset(&self.vehicle);
+    }
+
     /// Rebuilds the programs too, so that no solver state (scalings, workspaces) of earlier
     /// commands remains: the next call is exactly a fresh allocator's first. (Building
     /// succeeded once with these settings; should it fail now, only the command is reset.)
@@ -557,6 +595,18 @@ impl TiltAllocate for TiltRelaxed {
         self.settings.thrust_set
     }
 
+    fn rows_independent(&self) -> bool {
+        self.settings.smoothing == 0.0
+    }
+
+    fn fork(&self) -> Result<Self, TiltError> {
+        Self::new(self.vehicle.clone(), self.settings.clone())
+    }
+
+    fn forget_command(&mut self) {
+        self.memory.reset(&self.vehicle);
+    }
+
     /// Rebuilds the programs too, so that no solver state (scalings, workspaces) of earlier
     /// commands remains: the next call is exactly a fresh allocator's first. (Building
     /// succeeded once with these settings; should it fail now, only the command is reset.)
@@ -623,6 +673,16 @@ impl TiltAllocate for TiltPseudoInverse {
 
     /// Stateless: nothing to forget.
     fn reset(&mut self) {}
+
+    fn rows_independent(&self) -> bool {
+        true
+    }
+
+    fn fork(&self) -> Result<Self, TiltError> {
+        Ok(self.clone())
+    }
+
+    fn forget_command(&mut self) {}
 
     fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
         check_finite(u)?;

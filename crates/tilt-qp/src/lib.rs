@@ -26,6 +26,7 @@
 mod active_set;
 mod allocator;
 mod error;
+mod parallel;
 mod problem;
 mod sets;
 mod settings;
@@ -37,6 +38,7 @@ pub use allocator::{
     TiltStatus, CLOSED_FORM_LIMIT_TOLERANCE, SOLVER_LIMIT_TOLERANCE,
 };
 pub use error::TiltError;
+pub use parallel::allocate_split;
 pub use sets::{ThrustSet, BOUND_TOLERANCE, ON_BOUND_TOLERANCE};
 pub use settings::TiltSettings;
 pub use vehicle::{Rotor, TiltRotorVehicle, MAX_ROTORS};

@@ -448,7 +448,12 @@ impl RelaxedProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
-        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
+        let mut conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
+        // Clarabel equilibrates an updated `P` in one pass, set-up's in several: the last
+        // bits differ. Written through the update once now, `P` holds the same bits in a
+        // fresh program as after any rescaling and back, so a result does not depend on
+        // the commands before it.
+        conic.set_p(&p);
         Ok(Self {
             conic,
             active: active_set_for(vehicle, settings, &hessian, Vec::new()),
