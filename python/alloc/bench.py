@@ -457,6 +457,49 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
     return out
 
 
+# Batches from this many rows are split over threads when rows are independent
+# (`PARALLEL_ROWS` of the binding); shorter ones run on one thread.
+_SPLIT_ROWS = 512
+
+
+def tilt_batch_split(rows: int = 8192, repeat: int = 5) -> list[dict[str, Any]]:
+    """Batch wall time split over threads against the same rows in batches too short to
+    split (sequential), interleaved in one run; best and worst of `repeat`."""
+    vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    u = control_stream(vehicle, rows)
+    makers: list[tuple[str, Callable[[], Any]]] = [
+        ("TiltAllocator (soc)", lambda: alloc.TiltAllocator(vehicle)),
+        ("TiltAllocator (polytope)", lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope")),
+        ("TiltRelaxed (soc)", lambda: alloc.TiltRelaxed(vehicle)),
+        ("TiltPseudoInverse", lambda: alloc.TiltPseudoInverse(vehicle)),
+    ]
+    pieces = [u[i : i + _SPLIT_ROWS - 1] for i in range(0, rows, _SPLIT_ROWS - 1)]
+    results = []
+    for name, make in makers:
+        allocator = make()
+        split, sequential = [], []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            allocator.allocate_batch(u)
+            split.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            for p in pieces:
+                allocator.allocate_batch(p)
+            sequential.append(time.perf_counter() - t)
+        results.append(
+            {
+                "method": name,
+                "rows": rows,
+                "sequential_best_ms": 1e3 * min(sequential),
+                "sequential_max_ms": 1e3 * max(sequential),
+                "split_best_ms": 1e3 * min(split),
+                "split_max_ms": 1e3 * max(split),
+                "speedup": min(sequential) / min(split),
+            }
+        )
+    return results
+
+
 def tilt_rotor_count(
     counts: tuple[int, ...] = (4, 6, 8, 12, 16), samples: int = 400
 ) -> list[dict[str, Any]]:
@@ -569,6 +612,20 @@ def render(results: dict[str, Any]) -> str:
         + " |"
         for r in results["tilt_stream"]
     ]
+    if "tilt_batch_split" in results:
+        lines += [
+            "",
+            "## Vectoring rotors, n = 6, batches split over threads (no smoothing)",
+            "",
+            "| method | rows | sequential best / max ms | split best / max ms | speed-up |",
+            "|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['method']} | {r['rows']} | {r['sequential_best_ms']:.1f} / "
+            f"{r['sequential_max_ms']:.1f} | {r['split_best_ms']:.1f} / {r['split_max_ms']:.1f} | "
+            f"{r['speedup']:.2f}× |"
+            for r in results["tilt_batch_split"]
+        ]
     return "\n".join(lines)
 
 
@@ -655,6 +712,10 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
     results["tilt_program_peers"] = tilt_program_peers(samples=50 if quick else 1000)
     print("vectoring rotors, control-loop stream …")
     results["tilt_stream"] = tilt_stream(steps=2000 if quick else 20_000)
+    print("vectoring rotors, batches split over threads …")
+    results["tilt_batch_split"] = tilt_batch_split(
+        rows=1024 if quick else 8192, repeat=1 if quick else 5
+    )
     (folder / "bench.json").write_text(json.dumps(results, indent=2))
     table = render(results)
     (folder / "bench.md").write_text(table + "\n")

@@ -28,6 +28,12 @@ use crate::tilt::PyTiltRotorVehicle;
 const WRENCH_LAYOUT: &str = "[fx, fy, fz, tx, ty, tz]";
 /// Longest stretch of a batch solved without looking at signals (Ctrl-C).
 const STRETCH: Duration = Duration::from_millis(20);
+/// Rows per allocator state per stretch of a batch split over threads: a few ms of solver
+/// rows (well under `STRETCH`), and a fraction of one for the pseudo-inverse.
+const PARALLEL_PIECE: usize = 256;
+/// Batches with independent rows (no smoothing) from this many rows are split over threads,
+/// as the hexacopter's from two pieces (see BENCHMARKS.md for the speed-up).
+const PARALLEL_ROWS: usize = 2 * PARALLEL_PIECE;
 
 /// The lock of an allocator; a poisoned lock (a panic inside, which `guarded` reported) still
 /// holds a usable allocator: every solve starts from its stored previous command.
@@ -433,6 +439,24 @@ impl TiltColumns {
         })
     }
 
+    /// Moves `other`'s rows after this one's.
+    fn append(&mut self, other: &mut Self) {
+        self.omega.append(&mut other.omega);
+        self.tilt.append(&mut other.tilt);
+        self.thrust.append(&mut other.thrust);
+        self.achieved.append(&mut other.achieved);
+        self.status.append(&mut other.status);
+        self.cost.append(&mut other.cost);
+        self.wrench_error.append(&mut other.wrench_error);
+        self.iterations.append(&mut other.iterations);
+        self.violations.append(&mut other.violations);
+        for (column, more) in self.flags.iter_mut().zip(other.flags.iter_mut()) {
+            column.append(more);
+        }
+        self.speed_bound.append(&mut other.speed_bound);
+        self.tilt_bound.append(&mut other.tilt_bound);
+    }
+
     fn push(&mut self, r: &TiltAllocation) {
         self.omega.extend_from_slice(&r.omega);
         self.tilt.extend_from_slice(&r.tilt);
@@ -607,7 +631,11 @@ fn tilt_many<A: TiltAllocate + Send>(
             .map(|o| checked_out(o, &input, rows, &shapes))
             .transpose()?;
         let mut cols = TiltColumns::with_rows(rows, n)?;
-        let mut done = 0;
+        let independent = lock(allocator).rows_independent();
+        if independent && rows >= PARALLEL_ROWS {
+            split_rows(py, allocator, n, wrenches, &mut cols)?;
+        }
+        let mut done = cols.cost.len();
         while done < rows {
             let rest = wrenches.get(done..).unwrap_or_default();
             done += py.detach(|| {
@@ -616,7 +644,11 @@ fn tilt_many<A: TiltAllocate + Send>(
                 let start = Instant::now();
                 let mut solved = 0;
                 for u in rest {
-                    allocator.allocate_into(u, &mut out)?;
+                    if independent {
+                        allocator.allocate_row_into(u, &mut out)?;
+                    } else {
+                        allocator.allocate_into(u, &mut out)?;
+                    }
                     cols.push(&out);
                     solved += 1;
                     // The clock every few rows: a pseudo-inverse row costs only ~0.3 µs.
@@ -637,6 +669,47 @@ fn tilt_many<A: TiltAllocate + Send>(
             None => Ok(Py::new(py, PyTiltBatch::from_arrays(arrays, rows))?),
         }
     })
+}
+
+/// Every row of a batch whose rows are independent, split over threads: one allocator state
+/// per thread (the allocator itself, last, and fresh forks built once), in stretches of
+/// `PARALLEL_PIECE` rows per state without the GIL, each holding the allocator's lock;
+/// between them a pending Ctrl-C raises `KeyboardInterrupt`.
+fn split_rows<A: TiltAllocate + Send>(
+    py: Python<'_>,
+    allocator: &Mutex<A>,
+    n: usize,
+    wrenches: &[[f64; 6]],
+    cols: &mut TiltColumns,
+) -> Result<()> {
+    let pieces = rayon::current_num_threads()
+        .min(wrenches.len() / PARALLEL_PIECE)
+        .max(1);
+    let mut forks = py.detach(|| {
+        let original = lock(allocator);
+        (1..pieces)
+            .map(|_| original.fork())
+            .collect::<std::result::Result<Vec<A>, _>>()
+    })?;
+    for stretch in wrenches.chunks(pieces * PARALLEL_PIECE) {
+        py.detach(|| {
+            let mut original = lock(allocator);
+            let mut states: Vec<&mut A> = forks
+                .iter_mut()
+                .chain(std::iter::once(&mut *original))
+                .collect();
+            let mut sinks = (0..pieces)
+                .map(|_| TiltColumns::with_rows(PARALLEL_PIECE, n))
+                .collect::<Result<Vec<_>>>()?;
+            tilt_qp::allocate_split(&mut states, stretch, &mut sinks, TiltColumns::push)?;
+            for sink in &mut sinks {
+                cols.append(sink);
+            }
+            Ok::<_, Error>(())
+        })?;
+        py.check_signals()?;
+    }
+    Ok(())
 }
 
 /// The keyword arguments shared by `TiltAllocator` and `TiltRelaxed`, read into settings.
