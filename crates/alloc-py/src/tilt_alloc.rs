@@ -606,8 +606,10 @@ fn tilt_one<A: TiltAllocate + Send>(
 
 /// Every row of a batch, in stretches of at most `STRETCH` without the GIL, each holding the
 /// allocator's lock; between them a pending Ctrl-C raises `KeyboardInterrupt`, with the
-/// allocator left between two rows (and another thread's call may run there). With `out`,
-/// the results are copied into its arrays, checked before the first row is solved.
+/// allocator left between two rows (and another thread's call may run there). Rows that are
+/// independent (no smoothing) each start from the upright command, and from `PARALLEL_ROWS`
+/// rows are split over threads (`split_rows`). With `out`, the results are copied into its
+/// arrays, checked before the first row is solved.
 fn tilt_many<A: TiltAllocate + Send>(
     allocator: &Mutex<A>,
     n: usize,
