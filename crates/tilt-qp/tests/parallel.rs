@@ -155,3 +155,32 @@ fn smoothing_keeps_rows_dependent() {
         assert_ne!(sequence, fresh, "smoothing had no effect");
     }
 }
+
+/// A failed solve returns the kept command; in a batch of independent rows that is the
+/// upright start, as for a fresh allocator, not the row before (which depends on the split).
+#[test]
+fn failed_rows_match_fresh_single_calls() {
+    let s = TiltSettings {
+        // At 6 Clarabel iterations some rows are solved, others stop at the limit.
+        max_iter: 6,
+        ..settings(ThrustSet::Soc)
+    };
+    let fresh = || TiltRelaxed::new(paper(), s.clone()).unwrap();
+    let u = wrenches(&paper(), 12);
+    let single: Vec<TiltAllocation> = u.iter().map(|u| fresh().allocate(u).unwrap()).collect();
+    assert!(single.iter().any(|r| r.status == TiltStatus::MaxIterations));
+    assert!(single.iter().any(|r| r.status == TiltStatus::Solved));
+    let single: Vec<String> = single.iter().map(bits).collect();
+    let mut used = fresh();
+    used.allocate(&u[0]).unwrap();
+    for pieces in [1, 2, 3, 7] {
+        same(&split(used.fork().unwrap(), &u, pieces), &single, pieces);
+    }
+    let mut states = [&mut used];
+    let mut sinks = [Vec::new()];
+    allocate_split(&mut states, &u, &mut sinks, |s: &mut Vec<String>, r| {
+        s.push(bits(r))
+    })
+    .unwrap();
+    same(&sinks[0], &single, 1);
+}
