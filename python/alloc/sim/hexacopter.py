@@ -114,6 +114,7 @@ class HexacopterPlant:
         self.omega_min: Real = self.hexa.omega_min
         self.omega_max: Real = self.hexa.omega_max
         self.command: Any = [0.0] * 6
+        self.gravity = self.ops.constants((0.0, 0.0, GRAVITY))
         # (rotor index, time, effectiveness), applied in order: the last started holds.
         self.layers: list[tuple[int, Real, Real]] = [
             (f.rotor - 1, f.time, f.effectiveness) for f in self.failures
@@ -142,7 +143,7 @@ class HexacopterPlant:
         c = self.drag_linear + self.drag_quadratic * speed
         force = (fx - c * rx, fy - c * ry, fz - c * rz)
         d = rigid_body_derivative(
-            s, self.mass, self.inertia, (0.0, 0.0, GRAVITY), force, (roll, pitch, yaw)
+            s, self.mass, self.inertia, self.gravity, force, (roll, pitch, yaw)
         )
         lo, hi = self.omega_min, self.omega_max
         for w, cmd in zip(ops.lanes(omega), ops.lanes(self.command)):

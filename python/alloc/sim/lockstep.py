@@ -250,7 +250,7 @@ def _lockstep(
             if not alive.any():
                 break
             new = rk4_step(plant.derivative, t, state, dt, ARRAY)
-            state = np.where(alive, new, state)
+            state = new if alive.all() else np.where(alive, new, state)
             advance(1)
     stacked = {key: np.array(rows) for key, rows in records.items()}
     return [

@@ -76,6 +76,11 @@ class Scalar:
         return [1.0] * n
 
     @staticmethod
+    def constants(values: tuple[float, ...]) -> tuple[Any, ...]:
+        """Constants of the laws, as the operations take them fastest."""
+        return values
+
+    @staticmethod
     def matvec(matrix: list[list[float]], x: list[float]) -> list[float]:
         return [sum(map(operator.mul, row, x)) for row in matrix]
 
@@ -132,7 +137,13 @@ class Array:
     def state(d: list[Any]) -> np.ndarray:
         # The plant's derivative: rows (k,), then the rotors as one block (m, k).
         if len(d) > 1 and d[-1].ndim == 2:
-            return np.concatenate((np.array(d[:-1]), d[-1]))
+            # Row by row into one buffer: cheaper than `np.array` of the rows, then a copy.
+            n = len(d) - 1
+            out = np.empty((n + d[-1].shape[0], d[-1].shape[1]))
+            for i, row in enumerate(d[:-1]):
+                out[i] = row
+            out[n:] = d[-1]
+            return out
         return _stacked(d)
 
     @staticmethod
@@ -154,6 +165,11 @@ class Array:
     @staticmethod
     def ones(n: int) -> list[Any]:
         return [1.0] * n
+
+    @staticmethod
+    def constants(values: tuple[float, ...]) -> tuple[Any, ...]:
+        # 0-d arrays: NumPy combines an array with one faster than with a Python float.
+        return tuple(np.array(v) for v in values)
 
     @staticmethod
     def matvec(matrix: np.ndarray, x: Any) -> np.ndarray:
