@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import alloc
+from alloc import compare_flights, sim
 from alloc.__main__ import main
 
 STATS = {
@@ -86,3 +88,39 @@ def test_what_follows_from_the_definitions(report: tuple[dict, Path]) -> None:
             # CCA does not away from half thrust: clipping loses torque inside the set.
             if abs(level["thrust_fraction"] - 0.5) > 0.1:
                 assert level["area_fraction"]["CCA"] < 0.9
+
+
+def test_every_method_flies_every_scenario(report: tuple[dict, Path]) -> None:
+    data, out = report
+    hexa = data["vehicles"]["hexacopter (Table 1)"]
+    flights = hexa["flights"]
+    assert tuple(flights) == compare_flights.SCENARIOS
+    assert "quadrotor x" not in data["vehicles"] or "flights" not in data["vehicles"]["quadrotor x"]
+    vehicle = alloc.Hexacopter.ducard_hua_2023()
+    for scenario, rows in flights.items():
+        assert set(rows) == set(hexa["methods"]), scenario
+        for name, f in rows.items():
+            # The simulator's contract: every commanded speed within the limits, and the
+            # rotors' first-order lag keeps the state between them.
+            assert f["rotor_speed_min"] >= vehicle.omega_min * (1 - 1e-9), (scenario, name)
+            assert f["rotor_speed_max"] <= vehicle.omega_max * (1 + 1e-9), (scenario, name)
+            assert f["crashed"] == (f["crash_time"] is not None), (scenario, name)
+            assert 0.0 <= f["saturated_fraction"] <= 1.0
+            assert f["altitude_rmse"] >= 0.0 and f["yaw_rmse"] >= 0.0
+    text = (out / "compare.md").read_text()
+    assert "| method \\ scenario | " + " | ".join(compare_flights.SCENARIOS) + " |" in text
+
+
+def test_equal_laws_fly_identically() -> None:
+    # On `from_hexacopter`, PseudoInverse is CCA by definition (A⁺ v, then clipping).
+    hexa = alloc.Hexacopter.ducard_hua_2023()
+    veh = alloc.Multirotor.from_hexacopter(hexa)
+    quick = {**compare_flights.QUICK_OVERRIDES, "duration": 3.0}
+    cca = sim.run_scenario("failure-1-4", allocator=alloc.CCA(hexa), failure_time=1.0, **quick)
+    pinv = sim.run_scenario(
+        "failure-1-4", allocator=alloc.PseudoInverse(veh), failure_time=1.0, **quick
+    )
+    assert cca.time.shape == pinv.time.shape
+    np.testing.assert_allclose(pinv.rotor_speed, cca.rotor_speed, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(pinv.position, cca.position, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(pinv.achieved, cca.achieved, rtol=1e-9, atol=1e-9)

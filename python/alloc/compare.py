@@ -8,7 +8,9 @@ and worst, with the worst commands), and the time per call from Python. Then the
 attainable `(L, M)` set each method reaches, exactly, at several thrusts and yaw levels,
 against the physical set computed by linear programs (scipy's HiGHS): along each direction
 the largest producible torque is found by bisection on the method and by an LP on the
-vehicle. Writes `compare.md`, `compare.json` and `attainable_<vehicle>.png` to `--out`.
+vehicle. Then every hexacopter method flown through one scenario of each kind of the
+simulator (`alloc.compare_flights`). Writes `compare.md`, `compare.json` and
+`attainable_<vehicle>.png` to `--out`.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import numpy.typing as npt
 from scipy.optimize import linprog
 
 import alloc
+from alloc import compare_flights
 
 Array = npt.NDArray[np.float64]
 #: A command counts as produced when every axis is within this fraction of its reach.
@@ -62,6 +65,7 @@ class Method:
     key: str  # the plot style's allocator key
     batch: Callable[[Array], Array]
     single: Callable[[Array], object]
+    allocator: Any  # the object itself, for the flights
 
 
 def reach(veh: alloc.Multirotor) -> Array:
@@ -95,6 +99,7 @@ def _general(name: str, key: str, allocator: Any) -> Method:
         key,
         lambda c: np.asarray(allocator.allocate_batch(c).achieved),
         allocator.allocate,
+        allocator,
     )
 
 
@@ -387,6 +392,11 @@ def _table(result: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _fresh(veh: alloc.Multirotor, hexa: alloc.Hexacopter) -> Callable[[], list[Method]]:
+    """Builds the methods anew (for one flight each: WLS's warm start is state)."""
+    return lambda: methods(veh, hexa)[0]
+
+
 def run(out: str, quick: bool) -> dict[str, Any]:
     """Runs the comparison, writes its files to `out` and prints the tables."""
     settings = QUICK if quick else FULL
@@ -423,6 +433,9 @@ def run(out: str, quick: bool) -> dict[str, Any]:
         md += ["", f"## {name}", "", *_table(result)]
         if skipped:
             md += ["", "Not in this build: " + "; ".join(f"{k} ({w})" for k, w in skipped.items())]
+        if hexa is not None:
+            result["flights"] = compare_flights.fly(_fresh(veh, hexa), quick)
+            md += ["", *compare_flights.table(result["flights"], quick)]
     text = "\n".join(md) + "\n"
     (folder / "compare.md").write_text(text, encoding="utf-8")
     (folder / "compare.json").write_text(json.dumps(report, indent=1), encoding="utf-8")
