@@ -74,6 +74,12 @@ def reach(veh: alloc.Multirotor) -> Array:
     return np.asarray(np.abs(veh.effectiveness) @ bound)
 
 
+def wls_by_priority(veh: Any) -> Any:
+    """WLS weighting thrust first, then roll/pitch, then yaw, on rows scaled to their reach."""
+    wv = np.array([100.0, 10.0, 10.0, 1.0]) / reach(veh)
+    return alloc.WLS(veh, wv, np.ones(veh.n))
+
+
 def thrust_range(veh: alloc.Multirotor) -> tuple[float, float]:
     t = veh.effectiveness[0]
     a, b = t * veh.lower, t * veh.upper
@@ -137,9 +143,7 @@ def methods(
         skipped["PriorityMixer"] = "alloc.PriorityMixer is not in this build"
     else:
         out.append(_general("PriorityMixer", "priority-mixer", mixer(veh)))
-    # Thrust first, then roll/pitch, then yaw, on rows scaled to their reach.
-    wv = np.array([100.0, 10.0, 10.0, 1.0]) / reach(veh)
-    out.append(_general("WLS", "wls", alloc.WLS(veh, wv, np.ones(veh.n))))
+    out.append(_general("WLS", "wls", wls_by_priority(veh)))
     out.append(_general("Prioritized", "prioritized", alloc.Prioritized(veh)))
     return out, skipped
 

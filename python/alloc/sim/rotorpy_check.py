@@ -28,9 +28,13 @@ def quad_allocators(params: dict[str, Any]) -> dict[str, Any]:
 
     if not hasattr(alloc, "Multirotor"):
         return {}
+    from alloc.compare import wls_by_priority
+
     vehicle = rp.multirotor_from_params(params)
-    names = ("PseudoInverse", "SequentialDesaturation", "PriorityMixer", "WLS", "Prioritized")
-    return {n: getattr(alloc, n)(vehicle) for n in names if hasattr(alloc, n)}
+    names = ("PseudoInverse", "SequentialDesaturation", "PriorityMixer", "Prioritized")
+    methods = {n: getattr(alloc, n)(vehicle) for n in names if hasattr(alloc, n)}
+    methods["WLS"] = wls_by_priority(vehicle)  # WLS has no default weights
+    return methods
 
 
 def run(quick: bool, log: Any = print) -> dict[str, dict[str, SimResult]]:
