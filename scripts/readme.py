@@ -11,8 +11,8 @@ Each block sits between `<!-- begin NAME (scripts/readme.py) -->` and `<!-- end 
 
 `--check` runs Table 1 as in the README (1000 samples), and the flight scenarios of
 `CHECKED` at full length (the rest would take minutes); it compares every number within
-`TOLERANCES`, then recomputes the claims table from the README's metrics (with the fresh
-rows in place) and requires it to equal the README's. It prints each difference and exits
+`TOLERANCES`; it requires the claims table to be the one of the README's metrics, and its
+verdicts to stay the same with the fresh rows put in. It prints each difference and exits
 with status 1 if any.
 """
 
@@ -49,6 +49,11 @@ CHECKED = (
 #: Accuracies: relative, except that two values both below the floor are rounding noise
 #: and agree whatever they are. Counts: exact (the runs are deterministic); crash times
 #: within a few recorded rows.
+#: A run that crashes is compared by its fate (crashed, when, how many violations), not by
+#: the errors it accumulated up to the crash: those are dominated by its last, diverging
+#: steps, and round-off decides them. Measured: NumPy 2.4.6 and 2.5.5 fly `yaw-detuned` CCA
+#: within 1e-12 m of each other until 6.19 s, then a saturation branch flips, the crash
+#: comes at 6.57 s or 6.60 s, and the altitude RMSE up to it reads 0.587 or 0.619 m.
 TOLERANCES = {
     "time_factor": 5.0,
     "relative": 0.05,
@@ -76,6 +81,8 @@ HEADERS = {
     "relaxed": "relaxed",
 }
 METRICS = ("altitude_rmse", "yaw_rmse", "crashed", "crash_time", "violations", "run_time_s")
+#: What a crashed run accumulated up to its crash (see `TOLERANCES`).
+UP_TO_CRASH = ("altitude_rmse", "yaw_rmse")
 
 
 def number(x: float) -> str:
@@ -200,6 +207,12 @@ def _close(key: str, fresh: Any, quoted: Any) -> bool:
     return math.isclose(fresh, quoted, rel_tol=t["relative"], abs_tol=t["rounding_floor"])
 
 
+def verdicts(claims_block: str) -> list[tuple[str, str]]:
+    """(claim, verdict) of each row of a claims table."""
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in claims_block.splitlines()]
+    return [(r[0], r[-1]) for r in rows[2:]]
+
+
 def check(text: str) -> list[str]:
     problems = []
     start = time.perf_counter()
@@ -212,6 +225,7 @@ def check(text: str) -> list[str]:
                 problems.append(f"table1 {label}, {HEADERS[m]}: README {want:g}, fresh {got:.3g}")
     print(f"table1: {SAMPLES} samples in {time.perf_counter() - start:.1f} s")
     metrics = parse_metrics(block(text, "flight-metrics"))
+    fresh_metrics = dict(metrics)  # the README's, with the fresh rows put in
     for s, a in CHECKED:
         start = time.process_time()
         m = {**run_scenario(s, a).metrics, "run_time_s": time.process_time() - start}
@@ -220,22 +234,34 @@ def check(text: str) -> list[str]:
         if want is None:
             problems.append(f"flight-metrics: no row for {s} {a}")
             continue
+        crashed = bool(m.get("crashed")) and bool(want.get("crashed"))
         for key in METRICS:
+            if crashed and key in UP_TO_CRASH:
+                continue
             if key in m or key in want:
                 if not _close(key, m.get(key), want.get(key)):
                     problems.append(
                         f"flight-metrics {s} {a} {key}: README {_cell(want.get(key))},"
                         f" fresh {_cell(m.get(key))}"
                     )
-        metrics[s, a] = {**want, **{k: m[k] for k in METRICS if k in m}}
-    claims = report.claims(metrics)
-    if claims != block(text, "flight-claims"):
+        fresh_metrics[s, a] = {**want, **{k: m[k] for k in METRICS if k in m}}
+    quoted_claims = block(text, "flight-claims")
+    if report.claims(metrics) != quoted_claims:
         problems.append(
-            "flight-claims differs from the claims of the metrics:\n  README: "
-            + block(text, "flight-claims").replace("\n", "\n          ")
-            + "\n  fresh:  "
-            + claims.replace("\n", "\n          ")
+            "flight-claims is not the claims table of the README's own metrics:\n  README: "
+            + quoted_claims.replace("\n", "\n          ")
+            + "\n  of its metrics: "
+            + report.claims(metrics).replace("\n", "\n          ")
         )
+    # The verdicts must survive the fresh numbers (the numbers, printed to two digits,
+    # are checked above within the tolerances).
+    for (claim, quoted_verdict), fresh_verdict in zip(
+        verdicts(quoted_claims), [v for _, v in verdicts(report.claims(fresh_metrics))]
+    ):
+        if quoted_verdict != fresh_verdict:
+            problems.append(
+                f"flight-claims {claim!r}: README {quoted_verdict!r}, fresh {fresh_verdict!r}"
+            )
     return problems
 
 

@@ -66,3 +66,5 @@ def test_readme_check_finds_drift(monkeypatch):
     metrics = readme.parse_metrics(readme.block(README, "flight-metrics"))
     assert set(metrics) >= set(readme.CHECKED)
     assert readme.report.claims(metrics) == readme.block(README, "flight-claims")
+    verdicts = readme.verdicts(readme.block(README, "flight-claims"))
+    assert len(verdicts) == 6 and all(claim and verdict for claim, verdict in verdicts)
