@@ -133,11 +133,20 @@ def test_deterministic_and_pluggable():
         sim.run_scenario("wind", duration=0.0)
 
 
-def test_reproduce_quick(tmp_path):
+def test_reproduce_quick(tmp_path, monkeypatch):
     from alloc.__main__ import main
+    from alloc.sim import map_report
 
+    # What the map finds is tested in test_reproduction_map.py; here, that `reproduce`
+    # writes its section: two points of short flights instead of the quick map's minutes.
+    monkeypatch.setitem(map_report.QUICK_MAP, "n", 2)
+    monkeypatch.setitem(
+        map_report.QUICK_MAP, "durations", {"wind": 0.4, "yaw-tuned": 0.4, "failure-1": 0.4}
+    )
     assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
     report = (tmp_path / "report.md").read_text()
     assert "## Claims" in report and "| wind | wca |" in report and "tilt-pose" in report
+    assert "## Reproduction map" in report and "## The wind claim in RotorPy" in report
+    assert (tmp_path / "reproduction_map.png").stat().st_size > 1000
     for png in ("wind.png", "yaw.png", "failures.png", "tilt_pose.png", "hexagons.png"):
         assert (tmp_path / png).stat().st_size > 10_000
