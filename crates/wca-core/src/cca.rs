@@ -1,7 +1,5 @@
-use crate::allocator::{limit_tolerances, Allocation, Allocator, Decision, Kernel};
-use crate::batch::BatchOutput;
+use crate::allocator::{limit_tolerances, Decision, Kernel};
 use crate::dispatch;
-use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
 use crate::real::Real;
 use crate::vehicle::Hexacopter;
@@ -50,19 +48,4 @@ impl Kernel for Cca {
     }
 }
 
-impl Allocator for Cca {
-    fn vehicle(&self) -> &Hexacopter {
-        &self.hexa
-    }
-    #[inline]
-    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        dispatch::one(self, command)
-    }
-    fn allocate_batch(
-        &self,
-        commands: &[[f64; 4]],
-        out: BatchOutput<'_>,
-    ) -> Result<(), AllocError> {
-        dispatch::rows(self, commands, out)
-    }
-}
+dispatch::kernel_allocator!(Cca);

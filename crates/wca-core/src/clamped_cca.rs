@@ -1,6 +1,5 @@
-use crate::allocator::{limit_tolerances, Allocation, Allocator, Decision, Kernel};
+use crate::allocator::{limit_tolerances, Decision, Kernel};
 use crate::attainable::ThrustEnvelope;
-use crate::batch::BatchOutput;
 use crate::dispatch;
 use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
@@ -65,19 +64,4 @@ impl Kernel for ClampedCca {
     }
 }
 
-impl Allocator for ClampedCca {
-    fn vehicle(&self) -> &Hexacopter {
-        &self.hexa
-    }
-    #[inline]
-    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        dispatch::one(self, command)
-    }
-    fn allocate_batch(
-        &self,
-        commands: &[[f64; 4]],
-        out: BatchOutput<'_>,
-    ) -> Result<(), AllocError> {
-        dispatch::rows(self, commands, out)
-    }
-}
+dispatch::kernel_allocator!(ClampedCca);

@@ -61,3 +61,27 @@ fn rows_v3<K: Kernel>(
 ) -> Result<(), AllocError> {
     checked_rows(kernel, commands, out)
 }
+
+/// `Allocator` for a method whose law is its `Kernel` and whose vehicle is its `hexa` field:
+/// one command and batches through this module's dispatch.
+macro_rules! kernel_allocator {
+    ($method:ty) => {
+        impl $crate::allocator::Allocator for $method {
+            fn vehicle(&self) -> &$crate::vehicle::Hexacopter {
+                &self.hexa
+            }
+            #[inline]
+            fn allocate_finite(&self, command: [f64; 4]) -> $crate::allocator::Allocation {
+                $crate::dispatch::one(self, command)
+            }
+            fn allocate_batch(
+                &self,
+                commands: &[[f64; 4]],
+                out: $crate::batch::BatchOutput<'_>,
+            ) -> Result<(), $crate::error::AllocError> {
+                $crate::dispatch::rows(self, commands, out)
+            }
+        }
+    };
+}
+pub(crate) use kernel_allocator;

@@ -1,8 +1,7 @@
 use core::str::FromStr;
 
-use crate::allocator::{limit_masks, limit_tolerances, Allocation, Allocator, Decision, Kernel};
+use crate::allocator::{limit_masks, limit_tolerances, Decision, Kernel};
 use crate::attainable::{alpha, beta, ThrustEnvelope};
-use crate::batch::BatchOutput;
 use crate::dispatch;
 use crate::error::AllocError;
 use crate::mixer::WeightedInverse;
@@ -181,19 +180,4 @@ impl Kernel for Wca {
     }
 }
 
-impl Allocator for Wca {
-    fn vehicle(&self) -> &Hexacopter {
-        &self.hexa
-    }
-    #[inline]
-    fn allocate_finite(&self, command: [f64; 4]) -> Allocation {
-        dispatch::one(self, command)
-    }
-    fn allocate_batch(
-        &self,
-        commands: &[[f64; 4]],
-        out: BatchOutput<'_>,
-    ) -> Result<(), AllocError> {
-        dispatch::rows(self, commands, out)
-    }
-}
+dispatch::kernel_allocator!(Wca);
