@@ -194,10 +194,11 @@ class WCA:
 
     def __new__(
         cls,
-        vehicle: Hexacopter,
+        vehicle: Hexacopter | Multirotor,
         yaw_reserve: float | None = None,
         mode: Literal["interpolated", "edge"] | None = "interpolated",
-    ) -> WCA: ...
+    ) -> WCA:
+        """`vehicle`: a Hexacopter, or a Multirotor made by `Multirotor.from_hexacopter`."""
     @property
     def vehicle(self) -> Hexacopter: ...
     @property
@@ -229,7 +230,8 @@ class WCA:
 class CCA:
     """The classical allocator: pseudo-inverse, then clipping."""
 
-    def __new__(cls, vehicle: Hexacopter) -> CCA: ...
+    def __new__(cls, vehicle: Hexacopter | Multirotor) -> CCA:
+        """`vehicle`: a Hexacopter, or a Multirotor made by `Multirotor.from_hexacopter`."""
     @property
     def vehicle(self) -> Hexacopter: ...
     def allocate(self, command: _ArrayLike) -> Allocation: ...
@@ -248,7 +250,10 @@ class CCA:
 class ClampedCCA:
     """CCA behind WCA's thrust clamp and yaw limit: the ablation of WCA's weight laws."""
 
-    def __new__(cls, vehicle: Hexacopter, yaw_reserve: float | None = 0.0) -> ClampedCCA: ...
+    def __new__(
+        cls, vehicle: Hexacopter | Multirotor, yaw_reserve: float | None = 0.0
+    ) -> ClampedCCA:
+        """`vehicle`: a Hexacopter, or a Multirotor made by `Multirotor.from_hexacopter`."""
     @property
     def vehicle(self) -> Hexacopter: ...
     @property
@@ -299,7 +304,9 @@ class Reachable:
     def cca_vertices(self) -> npt.NDArray[_Float]:
         """Shape (6, 2): `(L, M)` in N·m, counter-clockwise from +L."""
 
-def reachable(vehicle: Hexacopter, thrust: float, yaw_reserve: float | None = None) -> Reachable:
+def reachable(
+    vehicle: Hexacopter | Multirotor, thrust: float, yaw_reserve: float | None = None
+) -> Reachable:
     """Reachable sets of WCA and CCA at `thrust` (0 outside `[T̄_min, T̄_max]`)."""
 
 _ThrustSet = Literal["soc", "polytope"]
@@ -646,13 +653,11 @@ class Multirotor:
     def upper(self) -> npt.NDArray[_Float]: ...
     @property
     def squared_speeds(self) -> bool: ...
+    @property
+    def hexacopter(self) -> Hexacopter | None:
+        """The Hexacopter this vehicle came from (`from_hexacopter`, not faulted since)."""
     def with_effectiveness(self, eta: _ArrayLike) -> Multirotor: ...
     def lost_axes(self) -> tuple[_Axis, ...]: ...
-    def __getnewargs_ex__(
-        self,
-    ) -> tuple[
-        tuple[npt.NDArray[_Float], npt.NDArray[_Float], npt.NDArray[_Float]], dict[str, bool]
-    ]: ...
 
 @final
 class MultirotorAllocation:

@@ -8,9 +8,10 @@ use wca_core::{
     WcaPlan,
 };
 
-use crate::args::{choice, command, instance, real, real_or};
+use crate::args::{choice, command, describe, real, real_or};
 use crate::batch::{allocate_batch, PyBatchAllocation};
 use crate::errors::{guarded, Error, Result};
+use crate::multirotor::PyMultirotor;
 use crate::values::hash_floats;
 
 const COMMAND_LAYOUT: &str = "[T, L, M, N]";
@@ -155,6 +156,30 @@ impl PyHexacopter {
             h.omega_max()
         )
     }
+}
+
+/// The planar hexacopter `ob` is: a Hexacopter, or a Multirotor made by
+/// `Multirotor.from_hexacopter` (and not faulted since); any other Multirotor, or anything
+/// else, is an InvalidParameterError naming `name` and saying why.
+fn hexacopter_arg(ob: &Bound<'_, PyAny>, name: &str) -> Result<Hexacopter> {
+    if let Ok(h) = ob.cast::<PyHexacopter>() {
+        return Ok(h.get().0);
+    }
+    if let Ok(m) = ob.cast::<PyMultirotor>() {
+        return m.get().0.hexacopter().copied().ok_or_else(|| {
+            Error::parameter(format!(
+                "{name} must be a Hexacopter or a Multirotor made by \
+                 Multirotor.from_hexacopter, got {}: this method's laws are those of the planar \
+                 hexacopter (docs/choosing.md), which a general Multirotor (or one faulted by \
+                 with_effectiveness) is not; PseudoInverse is CCA for any vehicle",
+                describe(ob)
+            ))
+        });
+    }
+    Err(Error::parameter(format!(
+        "{name} must be a Hexacopter or a Multirotor made by Multirotor.from_hexacopter, got {}",
+        describe(ob)
+    )))
 }
 
 /// One allocation (WCA or CCA); arrays are made on access. Picklable.
@@ -323,7 +348,8 @@ fn parse_mode(mode: Option<&Bound<'_, PyAny>>) -> Result<WcaMode> {
 
 /// WCA, the weighted pseudo-inverse allocator of Ducard & Hua (Sections IV–VI).
 ///
-/// vehicle: a Hexacopter. yaw_reserve: N_max, N·m, the yaw torque kept producible
+/// vehicle: a Hexacopter, or a Multirotor made by Multirotor.from_hexacopter (the same
+/// vehicle: identical results; `vehicle` then returns its Hexacopter). yaw_reserve: N_max, N·m, the yaw torque kept producible
 /// (Section VI; the thrust range shrinks by T_N = (μ/κ) N_max at each end and |N| is limited
 /// to N_max). Default (None): the paper's reserve, vehicle.paper_yaw_reserve (γ = 5 % of
 /// T_max as thrust margin: 0.0552 N·m on Table 1, so yaw stays controllable); 0.0 is an
@@ -354,10 +380,10 @@ impl PyWca {
         yaw_reserve: Option<&Bound<'_, PyAny>>,
         mode: Option<&Bound<'_, PyAny>>,
     ) -> Result<Self> {
-        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
-        let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa.get().0)?;
+        let hexa = hexacopter_arg(vehicle, "vehicle")?;
+        let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa)?;
         let mode = parse_mode(mode)?;
-        Wca::new(hexa.get().0, yaw_reserve, mode)
+        Wca::new(hexa, yaw_reserve, mode)
             .map(Self)
             .map_err(|e| explain_default(e, default))
     }
@@ -477,7 +503,8 @@ macro_rules! pseudo_inverse_methods {
 }
 
 /// CCA, the classical allocator: Ω = A⁺ v (eqs. 9–10), then clipped to [ω_min², ω_max²]
-/// (Section III-G). Immutable and thread-safe like WCA. Picklable.
+/// (Section III-G). vehicle: as for WCA (a Hexacopter or a from_hexacopter Multirotor).
+/// Immutable and thread-safe like WCA. Picklable.
 ///
 /// >>> r = CCA(Hexacopter.ducard_hua_2023()).allocate([30.0, 0.0, 0.0, 0.0])
 /// >>> r.weights.round(6).tolist()
@@ -494,8 +521,7 @@ impl PyCca {
 pseudo_inverse_methods!(PyCca, "CCA", {
     #[new]
     fn new(vehicle: &Bound<'_, PyAny>) -> Result<Self> {
-        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
-        Ok(Self(Cca::new(hexa.get().0)))
+        Ok(Self(Cca::new(hexacopter_arg(vehicle, "vehicle")?)))
     }
     fn __getnewargs__(&self) -> (PyHexacopter,) {
         (self.vehicle(),)
@@ -505,7 +531,8 @@ pseudo_inverse_methods!(PyCca, "CCA", {
 /// ClampedCCA, the ablation of WCA's weight laws: WCA's thrust clamp to [T̄_min, T̄_max] and
 /// yaw limit |N| ≤ yaw_reserve (Section VI), then CCA's Ω = A⁺ v clipped to the rotor limits.
 /// Inside the CCA hexagon it equals WCA (whose weights are 1/3 there); beyond it, what
-/// differs from WCA is what the weight laws contribute. yaw_reserve is validated as for WCA.
+/// differs from WCA is what the weight laws contribute. vehicle and yaw_reserve are validated
+/// as for WCA.
 /// Immutable and thread-safe. Picklable.
 ///
 /// >>> c = ClampedCCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
@@ -526,9 +553,9 @@ pseudo_inverse_methods!(PyClampedCca, "ClampedCCA", {
     #[pyo3(signature = (vehicle, yaw_reserve = None),
            text_signature = "(vehicle, yaw_reserve=0.0)")]
     fn new(vehicle: &Bound<'_, PyAny>, yaw_reserve: Option<&Bound<'_, PyAny>>) -> Result<Self> {
-        let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
+        let hexa = hexacopter_arg(vehicle, "vehicle")?;
         let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
-        Ok(Self(ClampedCca::new(hexa.get().0, yaw_reserve)?))
+        Ok(Self(ClampedCca::new(hexa, yaw_reserve)?))
     }
     /// N_max, N·m: the largest |N| requested of the pseudo-inverse.
     #[getter]
@@ -670,7 +697,7 @@ fn _reachable(
     })
 }
 
-/// The WCA- and CCA-reachable (L, M) sets of `vehicle` at `thrust` (N), keeping
+/// The WCA- and CCA-reachable (L, M) sets of `vehicle` (as for WCA) at `thrust` (N), keeping
 /// `yaw_reserve` (N_max, N·m, as for WCA; default None: vehicle.paper_yaw_reserve, WCA's
 /// default; 0.0 for the sets without any yaw) producible: a Reachable. A thrust outside
 /// [T̄_min, T̄_max] reaches no torque (every size 0).
@@ -686,10 +713,10 @@ fn reachable(
     thrust: &Bound<'_, PyAny>,
     yaw_reserve: Option<&Bound<'_, PyAny>>,
 ) -> Result<PyReachable> {
-    let hexa = instance::<PyHexacopter>(vehicle, "vehicle", "a Hexacopter")?;
-    let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa.get().0)?;
+    let hexa = hexacopter_arg(vehicle, "vehicle")?;
+    let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa)?;
     let thrust = real(thrust, "thrust")?;
-    wca_core::reachable(&hexa.get().0, thrust, yaw_reserve)
+    wca_core::reachable(&hexa, thrust, yaw_reserve)
         .map(PyReachable)
         .map_err(|e| explain_default(e, default))
 }

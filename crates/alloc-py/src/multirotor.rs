@@ -15,7 +15,8 @@ use crate::hexa::PyHexacopter;
 /// effectiveness: A, shape (4, n), rows T, L, M, N; lower, upper: bounds on u, scalars or
 /// shape (n,); squared_speeds: whether u is squared rotor speed (then results carry
 /// omega = √u and lower must be ≥ 0). Every entry finite, lower ≤ upper; otherwise
-/// InvalidParameterError names the entry. Immutable, picklable.
+/// InvalidParameterError names the entry. Immutable, picklable. One made by from_hexacopter
+/// remembers its Hexacopter (`hexacopter`), so WCA and CCA take it too.
 ///
 /// >>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
 /// >>> quad.n, quad.lost_axes()
@@ -231,22 +232,25 @@ impl PyMultirotor {
     fn lost_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         PyTuple::new(py, axis_names(self.0.lost_axes()))
     }
-    fn __getnewargs_ex__<'py>(
+    /// The Hexacopter this vehicle was made from by from_hexacopter (and not faulted since),
+    /// else None. WCA, CCA, ClampedCCA and reachable take such a vehicle as its Hexacopter.
+    #[getter]
+    fn hexacopter(&self) -> Option<PyHexacopter> {
+        self.0.hexacopter().copied().map(PyHexacopter)
+    }
+    fn __reduce__<'py>(
         &self,
         py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, pyo3::types::PyDict>)> {
-        let a = self.effectiveness(py).map_err(PyErr::from)?;
-        let args = PyTuple::new(
-            py,
-            [
-                a.into_any(),
-                self.lower(py).into_any(),
-                self.upper(py).into_any(),
-            ],
-        )?;
-        let kwargs = pyo3::types::PyDict::new(py);
-        kwargs.set_item("squared_speeds", self.0.squared_speeds())?;
-        Ok((args, kwargs))
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let rebuild = crate::values::unpickler(py, "_multirotor")?;
+        let state = (
+            self.effectiveness(py).map_err(PyErr::from)?,
+            self.lower(py),
+            self.upper(py),
+            self.0.squared_speeds(),
+            self.hexacopter(),
+        );
+        Ok((rebuild, state.into_pyobject(py)?))
     }
     fn __repr__(&self) -> String {
         format!(
@@ -351,6 +355,23 @@ impl PyMultirotorAllocation {
     }
 }
 
+/// Unpickles a `Multirotor`: `from_hexacopter(hexacopter)` when it came from one (the same
+/// `A` and bounds, rebuilt exactly), else the constructor.
+#[pyfunction]
+fn _multirotor(
+    effectiveness: &Bound<'_, PyAny>,
+    lower: &Bound<'_, PyAny>,
+    upper: &Bound<'_, PyAny>,
+    squared_speeds: bool,
+    hexacopter: &Bound<'_, PyAny>,
+) -> Result<PyMultirotor> {
+    if hexacopter.is_none() {
+        PyMultirotor::new(effectiveness, lower, upper, squared_speeds)
+    } else {
+        PyMultirotor::from_hexacopter(hexacopter)
+    }
+}
+
 /// Unpickles a `MultirotorAllocation`.
 #[pyfunction]
 fn _multirotor_allocation(
@@ -423,6 +444,7 @@ fn rate_bounds_py<'py>(
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMultirotor>()?;
     m.add_class::<PyMultirotorAllocation>()?;
+    m.add_function(wrap_pyfunction!(_multirotor, m)?)?;
     m.add_function(wrap_pyfunction!(_multirotor_allocation, m)?)?;
     m.add_function(wrap_pyfunction!(rate_bounds_py, m)?)?;
     Ok(())

@@ -27,6 +27,9 @@ pub struct Multirotor {
     /// Per axis, `Σ_j |a_ij| max(|lower_j|, |upper_j|)`: the scale of the flags' tolerance.
     reach: [f64; 4],
     lost: [bool; 4],
+    /// The planar hexacopter this vehicle is exactly (`from_hexacopter`), so WCA and CCA can
+    /// take it.
+    hexacopter: Option<Hexacopter>,
 }
 
 fn check_len(name: &'static str, expected: usize, got: usize) -> Result<(), MultirotorError> {
@@ -158,6 +161,7 @@ impl Multirotor {
             squared_speeds,
             reach,
             lost: [false; 4],
+            hexacopter: None,
         };
         veh.lost = prioritized_inverse(&veh).lost;
         Ok(veh)
@@ -247,7 +251,9 @@ impl Multirotor {
             *h = hi;
         }
         // A validated Hexacopter keeps every entry and product within the safe range.
-        Self::finish(6, a, lower, upper, true).unwrap_or_else(|_| Self::degenerate())
+        let mut veh = Self::finish(6, a, lower, upper, true).unwrap_or_else(|_| Self::degenerate());
+        veh.hexacopter = Some(*hexa);
+        veh
     }
 
     /// Never reached (`from_hexacopter` of a validated hexacopter cannot fail); a vehicle
@@ -261,11 +267,13 @@ impl Multirotor {
             squared_speeds: false,
             reach: [0.0; 4],
             lost: [true; 4],
+            hexacopter: None,
         }
     }
 
     /// The same vehicle with column `j` of `A` scaled by `eta[j] ∈ [0, 1]` (`0`: rotor `j`
-    /// failed, `1`: healthy); bounds unchanged.
+    /// failed, `1`: healthy); bounds unchanged. It is still [`Multirotor::hexacopter`]'s only
+    /// when every `eta` is 1.
     pub fn with_effectiveness(&self, eta: &[f64]) -> Result<Self, MultirotorError> {
         check_len("eta", self.n, eta.len())?;
         let mut a = self.effectiveness;
@@ -281,7 +289,18 @@ impl Multirotor {
                 }
             }
         }
-        Self::finish(self.n, a, self.lower, self.upper, self.squared_speeds)
+        let mut veh = Self::finish(self.n, a, self.lower, self.upper, self.squared_speeds)?;
+        if eta.iter().all(|&e| e == 1.0) {
+            veh.hexacopter = self.hexacopter;
+        }
+        Ok(veh)
+    }
+
+    /// The planar hexacopter this vehicle was made from by [`Multirotor::from_hexacopter`]
+    /// (and not faulted since), for the hexacopter's own allocators (`Wca`, `Cca`); `None`
+    /// for every other vehicle, even one with the same `A` and bounds.
+    pub const fn hexacopter(&self) -> Option<&Hexacopter> {
+        self.hexacopter.as_ref()
     }
 
     /// Number of rotors.
@@ -352,6 +371,17 @@ mod tests {
         assert!(veh.lower().iter().all(|&x| x == lo));
         assert!(veh.upper().iter().all(|&x| x == hi));
         assert_eq!(veh.lost_axes(), [false; 4]);
+        assert_eq!(veh.hexacopter(), Some(&hexa));
+        let healthy = veh.with_effectiveness(&[1.0; 6]).unwrap();
+        assert_eq!(healthy.hexacopter(), Some(&hexa));
+        let faulted = veh
+            .with_effectiveness(&[1.0, 1.0, 0.5, 1.0, 1.0, 1.0])
+            .unwrap();
+        assert_eq!(faulted.hexacopter(), None);
+        let rows = a.each_ref().map(|r| &r[..]);
+        let same = Multirotor::from_parts(rows, veh.lower(), veh.upper(), true).unwrap();
+        assert_eq!(same.hexacopter(), None);
+        assert_ne!(same, veh);
     }
 
     #[test]
