@@ -261,4 +261,8 @@ def test_bench_quick_runs(tmp_path):
     assert main(["bench", "--quick", "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "bench.json").read_text())
     assert {"hexa_single", "hexa_batch", "tilt_peers", "tilt_rotor_count"} <= set(data)
+    rows = data["multirotor_single"]
+    pinv = [r for r in rows if r["method"] == "PseudoInverse"]
+    assert len(pinv) == 2 and all(r["ratio_pinv"] == 1.0 for r in pinv)
+    assert {r["rows"] for r in data["multirotor_batch"]} == {1_000, 10_000}
     assert (tmp_path / "bench.png").stat().st_size > 10_000

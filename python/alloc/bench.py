@@ -5,7 +5,8 @@ Peers: the NumPy reference of this package, the least a NumPy user would write
 (`pinv @ v`, then clip), Clarabel's own Python bindings on the same vectoring-rotor program
 built once with only `b` updated, cvxpy with a parametrised problem, and for the polytope
 program DAQP (cold, as its Python API solves), OSQP (set up once, warm) and, if installed by
-hand, quadprog (GPL: never a dependency) and ProxQP.
+hand, quadprog (GPL: never a dependency) and ProxQP. The general multirotor methods:
+`alloc.bench_multirotor`.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from typing import Any
 import numpy as np
 
 import alloc
-from alloc import reference
+from alloc import bench_multirotor, reference
 from alloc.table1 import producible_wrenches
 
 
@@ -626,6 +627,8 @@ def render(results: dict[str, Any]) -> str:
             f"{r['speedup']:.2f}× |"
             for r in results["tilt_batch_split"]
         ]
+    if "multirotor_single" in results:
+        lines += ["", *bench_multirotor.render(results)]
     return "\n".join(lines)
 
 
@@ -715,6 +718,13 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
     print("vectoring rotors, batches split over threads …")
     results["tilt_batch_split"] = tilt_batch_split(
         rows=1024 if quick else 8192, repeat=1 if quick else 5
+    )
+    print("general multirotor methods, single calls and batches …")
+    results["multirotor_single"] = bench_multirotor.single(
+        k=200 if quick else 2000, repeat=1 if quick else 3
+    )
+    results["multirotor_batch"] = bench_multirotor.batch(
+        (1_000, 10_000) if quick else (10_000, 1_000_000)
     )
     (folder / "bench.json").write_text(json.dumps(results, indent=2))
     table = render(results)
