@@ -507,10 +507,28 @@ class TiltAllocator:
     def vehicle(self) -> TiltRotorVehicle: ...
     def reset(self) -> None:
         """Forget the previous command."""
-    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate(
+        self,
+        command: _ArrayLike,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltAllocation:
+        """Per-call bounds (rad/s, rad; None, a scalar or (n,)) inside the rotors' limits:
+        speeds and tilts stay inside them; none given: as without them."""
     def allocate_batch(
-        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
-    ) -> TiltBatchAllocation: ...
+        self,
+        commands: _ArrayLike,
+        out: TiltBatchAllocation | None = None,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltBatchAllocation:
+        """Per-call bounds as for allocate, or (k, n) for one set per row."""
     def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
@@ -561,10 +579,28 @@ class TiltRelaxed:
     def vehicle(self) -> TiltRotorVehicle: ...
     def reset(self) -> None:
         """Forget the previous command."""
-    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate(
+        self,
+        command: _ArrayLike,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltAllocation:
+        """Per-call bounds (rad/s, rad; None, a scalar or (n,)) inside the rotors' limits:
+        speeds and tilts stay inside them; none given: as without them."""
     def allocate_batch(
-        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
-    ) -> TiltBatchAllocation: ...
+        self,
+        commands: _ArrayLike,
+        out: TiltBatchAllocation | None = None,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltBatchAllocation:
+        """Per-call bounds as for allocate, or (k, n) for one set per row."""
     def __getnewargs_ex__(self) -> tuple[tuple[TiltRotorVehicle], dict[str, object]]: ...
 
 @final
@@ -580,10 +616,28 @@ class TiltPseudoInverse:
     def limit_tolerance(self) -> float: ...
     def reset(self) -> None:
         """Does nothing: the pseudo-inverse keeps no state."""
-    def allocate(self, command: _ArrayLike) -> TiltAllocation: ...
+    def allocate(
+        self,
+        command: _ArrayLike,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltAllocation:
+        """Per-call bounds (rad/s, rad; None, a scalar or (n,)) inside the rotors' limits:
+        speeds and tilts stay inside them; none given: as without them."""
     def allocate_batch(
-        self, commands: _ArrayLike, out: TiltBatchAllocation | None = None
-    ) -> TiltBatchAllocation: ...
+        self,
+        commands: _ArrayLike,
+        out: TiltBatchAllocation | None = None,
+        *,
+        speed_lower: _ArrayLike | None = None,
+        speed_upper: _ArrayLike | None = None,
+        tilt_lower: _ArrayLike | None = None,
+        tilt_upper: _ArrayLike | None = None,
+    ) -> TiltBatchAllocation:
+        """Per-call bounds as for allocate, or (k, n) for one set per row."""
     def __getnewargs__(self) -> tuple[TiltRotorVehicle]: ...
 
 _Axis = Literal["T", "L", "M", "N"]

@@ -13,13 +13,13 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyUntypedArray
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use tilt_qp::{
-    ThrustSet, TiltAllocate, TiltAllocation, TiltAllocator, TiltPseudoInverse, TiltRelaxed,
-    TiltRotorVehicle, TiltSettings, TiltStatus,
+    check_rotor_bounds, BatchBounds, RotorBounds, ThrustSet, TiltAllocate, TiltAllocation,
+    TiltAllocator, TiltPseudoInverse, TiltRelaxed, TiltRotorVehicle, TiltSettings, TiltStatus,
 };
 
 use crate::args::{
     any_overlap, byte_range, choice, command, commands, describe, flag, instance, integer,
-    out_array, real, real_or, real_vector, vector,
+    out_array, per_rotor, real, real_or, real_vector, vector,
 };
 use crate::buffers::vec_with_capacity;
 use crate::errors::{guarded, Error, Result};
@@ -44,7 +44,7 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// One vectoring-rotor allocation. Picklable.
 ///
 /// omega: rotor speeds, rad/s, within each rotor's limits; tilt: tilt angles ε, rad, within
-/// ±tilt_max; thrust: planar thrust (f_y, f_z) per rotor in rotor axes, N, shape (n, 2);
+/// ±tilt_max (both within the call's speed_lower … tilt_upper when given); thrust: planar thrust (f_y, f_z) per rotor in rotor axes, N, shape (n, 2);
 /// achieved: the wrench Γ x they produce, [fx, fy, fz, tx, ty, tz]; status: "solved",
 /// "saturated" (not producible: the closest wrench in the fallback's weighted sense, or by
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
@@ -65,7 +65,8 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// than the allocator's limit_tolerance times the component's reach
 /// (TiltRotorVehicle.max_wrench), so the solver's tolerance never counts; saturated is their
 /// union. speed_bound, tilt_bound (n,): the rotors on a speed bound (ω_min, ω_max, or the
-/// floor or upper boundary of their convex set C_i) or on their tilt bound, within 1e-6.
+/// floor or upper boundary of their convex set C_i) or on their tilt bound (the call's
+/// bounds when given), within 1e-6.
 #[pyclass(frozen, name = "TiltAllocation", module = "alloc._alloc")]
 pub(crate) struct PyTiltAllocation(TiltAllocation);
 
@@ -593,13 +594,100 @@ fn copy_into(py: Python<'_>, out: &PyTiltBatch, arrays: [Py<PyAny>; 15]) -> Resu
     Ok(())
 }
 
+/// The per-call bounds keywords of `allocate` and `allocate_batch`, each None, a scalar,
+/// (n,) or, for a batch, (k, n).
+struct BoundsArgs<'a, 'py> {
+    speed_lower: Option<&'a Bound<'py, PyAny>>,
+    speed_upper: Option<&'a Bound<'py, PyAny>>,
+    tilt_lower: Option<&'a Bound<'py, PyAny>>,
+    tilt_upper: Option<&'a Bound<'py, PyAny>>,
+}
+
+/// Per-call bounds read and checked: none given, one set for every row, or one per row.
+enum CallBounds {
+    Vehicle,
+    Shared(Vec<RotorBounds>),
+    PerRow(Vec<RotorBounds>),
+}
+
+impl CallBounds {
+    fn as_batch(&self) -> BatchBounds<'_> {
+        match self {
+            Self::Vehicle => BatchBounds::Vehicle,
+            Self::Shared(b) => BatchBounds::Shared(b),
+            Self::PerRow(b) => BatchBounds::PerRow(b),
+        }
+    }
+}
+
+impl BoundsArgs<'_, '_> {
+    /// Reads the keywords for `vehicle` (`rows`: a batch's row count, which allows (k, n)),
+    /// the vehicle's own limits where one is None, and checks them (finite, lower ≤ upper,
+    /// inside the rotor's limits) before anything is solved.
+    fn read(&self, vehicle: &TiltRotorVehicle, rows: Option<usize>) -> Result<CallBounds> {
+        let sides = [
+            (self.speed_lower, "speed_lower"),
+            (self.speed_upper, "speed_upper"),
+            (self.tilt_lower, "tilt_lower"),
+            (self.tilt_upper, "tilt_upper"),
+        ];
+        if sides.iter().all(|(ob, _)| given(*ob).is_none()) {
+            return Ok(CallBounds::Vehicle);
+        }
+        let n = vehicle.len();
+        let own: Vec<[f64; 4]> = vehicle
+            .rotors()
+            .iter()
+            .map(|r| [r.omega_min, r.omega_max, -r.tilt_max, r.tilt_max])
+            .collect();
+        let mut values = Vec::with_capacity(4);
+        for (k, (ob, name)) in sides.into_iter().enumerate() {
+            values.push(match given(ob) {
+                Some(ob) => per_rotor(ob, name, n, rows)?,
+                None => own
+                    .iter()
+                    .map(|o| o.get(k).copied().unwrap_or(0.0))
+                    .collect(),
+            });
+        }
+        let per_row = values.iter().any(|v| v.len() != n);
+        let k = if per_row { rows.unwrap_or(1) } else { 1 };
+        let at = |side: usize, j: usize| {
+            let v = values.get(side).map_or(&[][..], Vec::as_slice);
+            // A shared side (n values) repeats for every row.
+            v.get(if v.len() == n { j % n.max(1) } else { j })
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        let bounds: Vec<RotorBounds> = (0..k * n)
+            .map(|j| RotorBounds {
+                speed: [at(0, j), at(1, j)],
+                tilt: [at(2, j), at(3, j)],
+            })
+            .collect();
+        if per_row {
+            for (r, row) in bounds.chunks(n.max(1)).enumerate() {
+                check_rotor_bounds(vehicle, row, Some(r))?;
+            }
+            Ok(CallBounds::PerRow(bounds))
+        } else {
+            check_rotor_bounds(vehicle, &bounds, None)?;
+            Ok(CallBounds::Shared(bounds))
+        }
+    }
+}
+
 fn tilt_one<A: TiltAllocate + Send>(
     allocator: &Mutex<A>,
+    vehicle: &TiltRotorVehicle,
     ob: &Bound<'_, PyAny>,
+    bounds: &BoundsArgs<'_, '_>,
 ) -> Result<PyTiltAllocation> {
     guarded(|| {
         let u = command::<6>(ob, WRENCH_LAYOUT)?;
-        let result = ob.py().detach(|| lock(allocator).allocate(&u))?;
+        let bounds = bounds.read(vehicle, None)?;
+        let b = bounds.as_batch().row(0, vehicle.len());
+        let result = ob.py().detach(|| lock(allocator).allocate_within(&u, b))?;
         Ok(PyTiltAllocation(result))
     })
 }
@@ -612,10 +700,12 @@ fn tilt_one<A: TiltAllocate + Send>(
 /// arrays, checked before the first row is solved.
 fn tilt_many<A: TiltAllocate + Send>(
     allocator: &Mutex<A>,
-    n: usize,
+    vehicle: &TiltRotorVehicle,
     ob: &Bound<'_, PyAny>,
     out: Option<&Bound<'_, PyAny>>,
+    bounds: &BoundsArgs<'_, '_>,
 ) -> Result<Py<PyTiltBatch>> {
+    let n = vehicle.len();
     guarded(|| {
         let py = ob.py();
         let input = commands::<6>(ob, WRENCH_LAYOUT)?;
@@ -624,6 +714,8 @@ fn tilt_many<A: TiltAllocate + Send>(
         // Every row is checked before the first solve, so a bad batch leaves the allocator's
         // state (its previous solution) as it was; so is `out`.
         tilt_qp::check_wrenches(wrenches)?;
+        let bounds = bounds.read(vehicle, Some(rows))?;
+        let bounds = bounds.as_batch();
         let shapes: Vec<Vec<usize>> = TILT_FIELDS
             .iter()
             .map(|(_, _, tail)| field_shape(rows, n, tail))
@@ -635,7 +727,7 @@ fn tilt_many<A: TiltAllocate + Send>(
         let mut cols = TiltColumns::with_rows(rows, n)?;
         let independent = lock(allocator).rows_independent();
         if independent && rows >= PARALLEL_ROWS {
-            split_rows(py, allocator, n, wrenches, &mut cols)?;
+            split_rows(py, allocator, n, (wrenches, bounds), &mut cols)?;
         }
         let mut done = cols.cost.len();
         while done < rows {
@@ -645,11 +737,12 @@ fn tilt_many<A: TiltAllocate + Send>(
                 let mut out = TiltAllocation::new(n);
                 let start = Instant::now();
                 let mut solved = 0;
-                for u in rest {
+                for (j, u) in rest.iter().enumerate() {
+                    let b = bounds.row(done + j, n);
                     if independent {
-                        allocator.allocate_row_into(u, &mut out)?;
+                        allocator.allocate_row_within_into(u, b, &mut out)?;
                     } else {
-                        allocator.allocate_into(u, &mut out)?;
+                        allocator.allocate_within_into(u, b, &mut out)?;
                     }
                     cols.push(&out);
                     solved += 1;
@@ -681,7 +774,7 @@ fn split_rows<A: TiltAllocate + Send>(
     py: Python<'_>,
     allocator: &Mutex<A>,
     n: usize,
-    wrenches: &[[f64; 6]],
+    (wrenches, bounds): (&[[f64; 6]], BatchBounds<'_>),
     cols: &mut TiltColumns,
 ) -> Result<()> {
     let pieces = rayon::current_num_threads()
@@ -693,7 +786,8 @@ fn split_rows<A: TiltAllocate + Send>(
             .map(|_| original.fork())
             .collect::<std::result::Result<Vec<A>, _>>()
     })?;
-    for stretch in wrenches.chunks(pieces * PARALLEL_PIECE) {
+    for (s, stretch) in wrenches.chunks(pieces * PARALLEL_PIECE).enumerate() {
+        let bounds = bounds.from_row(s * pieces * PARALLEL_PIECE, n);
         py.detach(|| {
             let mut original = lock(allocator);
             let mut states: Vec<&mut A> = forks
@@ -703,7 +797,13 @@ fn split_rows<A: TiltAllocate + Send>(
             let mut sinks = (0..pieces)
                 .map(|_| TiltColumns::with_rows(PARALLEL_PIECE, n))
                 .collect::<Result<Vec<_>>>()?;
-            tilt_qp::allocate_split(&mut states, stretch, &mut sinks, TiltColumns::push)?;
+            tilt_qp::allocate_split_within(
+                &mut states,
+                stretch,
+                bounds,
+                &mut sinks,
+                TiltColumns::push,
+            )?;
             for sink in &mut sinks {
                 cols.append(sink);
             }
@@ -990,22 +1090,47 @@ macro_rules! solver_allocator {
             }
             /// Allocates one wrench [fx, fy, fz, tx, ty, tz] (N, N·m): a TiltAllocation. Not
             /// producible is not an error: the fallback's closest wrench, status "saturated".
-            fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyTiltAllocation> {
-                tilt_one(&self.solver, command)
+            /// speed_lower, speed_upper (rad/s), tilt_lower, tilt_upper (rad): per-call bounds
+            /// on each rotor's speed and tilt (None, a scalar or (n,); None: the rotor's own
+            /// limit), inside the rotor's limits; the convex set C is built on them (a rate
+            /// limit gives them through rate_bounds). None given: exactly as without them.
+            #[pyo3(signature = (command, *, speed_lower = None, speed_upper = None,
+                                tilt_lower = None, tilt_upper = None),
+                   text_signature = "($self, command, *, speed_lower=None, speed_upper=None, \
+                                     tilt_lower=None, tilt_upper=None)")]
+            fn allocate(
+                &self,
+                command: &Bound<'_, PyAny>,
+                speed_lower: Option<&Bound<'_, PyAny>>,
+                speed_upper: Option<&Bound<'_, PyAny>>,
+                tilt_lower: Option<&Bound<'_, PyAny>>,
+                tilt_upper: Option<&Bound<'_, PyAny>>,
+            ) -> Result<PyTiltAllocation> {
+                let bounds = BoundsArgs { speed_lower, speed_upper, tilt_lower, tilt_upper };
+                tilt_one(&self.solver, &self.vehicle, command, &bounds)
             }
             /// Allocates every row of `commands` (shape (k, 6)) in order, as `allocate` would
             /// one after the other: a TiltBatchAllocation. `out`: a TiltBatchAllocation of k
             /// rows (for this vehicle) to write into and return instead of a fresh one
             /// (checked before the first row: dtype, shape, layout, no shared memory).
             /// Ctrl-C interrupts it between rows; another thread sharing this allocator may
-            /// run between its 20 ms stretches.
-            #[pyo3(signature = (commands, out = None))]
+            /// run between its 20 ms stretches. speed_lower, speed_upper, tilt_lower,
+            /// tilt_upper: as for allocate, or (k, n) for one set of bounds per row.
+            #[pyo3(signature = (commands, out = None, *, speed_lower = None, speed_upper = None,
+                                tilt_lower = None, tilt_upper = None),
+                   text_signature = "($self, commands, out=None, *, speed_lower=None, \
+                                     speed_upper=None, tilt_lower=None, tilt_upper=None)")]
             fn allocate_batch(
                 &self,
                 commands: &Bound<'_, PyAny>,
                 out: Option<&Bound<'_, PyAny>>,
+                speed_lower: Option<&Bound<'_, PyAny>>,
+                speed_upper: Option<&Bound<'_, PyAny>>,
+                tilt_lower: Option<&Bound<'_, PyAny>>,
+                tilt_upper: Option<&Bound<'_, PyAny>>,
             ) -> Result<Py<PyTiltBatch>> {
-                tilt_many(&self.solver, self.vehicle.len(), commands, out)
+                let bounds = BoundsArgs { speed_lower, speed_upper, tilt_lower, tilt_upper };
+                tilt_many(&self.solver, &self.vehicle, commands, out, &bounds)
             }
             fn __getnewargs_ex__<'py>(
                 &self,
@@ -1093,19 +1218,50 @@ impl PyTiltPseudoInverse {
     fn vehicle(&self) -> PyTiltRotorVehicle {
         PyTiltRotorVehicle(self.vehicle.clone())
     }
-    /// Allocates one wrench [fx, fy, fz, tx, ty, tz]: a TiltAllocation.
-    fn allocate(&self, command: &Bound<'_, PyAny>) -> Result<PyTiltAllocation> {
-        tilt_one(&self.solver, command)
+    /// Allocates one wrench [fx, fy, fz, tx, ty, tz]: a TiltAllocation, speeds and tilts
+    /// clipped to the per-call bounds (as for TiltAllocator.allocate) or the rotors' limits.
+    #[pyo3(signature = (command, *, speed_lower = None, speed_upper = None,
+                        tilt_lower = None, tilt_upper = None),
+           text_signature = "($self, command, *, speed_lower=None, speed_upper=None, \
+                             tilt_lower=None, tilt_upper=None)")]
+    fn allocate(
+        &self,
+        command: &Bound<'_, PyAny>,
+        speed_lower: Option<&Bound<'_, PyAny>>,
+        speed_upper: Option<&Bound<'_, PyAny>>,
+        tilt_lower: Option<&Bound<'_, PyAny>>,
+        tilt_upper: Option<&Bound<'_, PyAny>>,
+    ) -> Result<PyTiltAllocation> {
+        let bounds = BoundsArgs {
+            speed_lower,
+            speed_upper,
+            tilt_lower,
+            tilt_upper,
+        };
+        tilt_one(&self.solver, &self.vehicle, command, &bounds)
     }
-    /// Allocates every row of `commands` (shape (k, 6)): a TiltBatchAllocation; `out` as
-    /// for TiltAllocator.allocate_batch.
-    #[pyo3(signature = (commands, out = None))]
+    /// Allocates every row of `commands` (shape (k, 6)): a TiltBatchAllocation; `out` and
+    /// the per-call bounds as for TiltAllocator.allocate_batch.
+    #[pyo3(signature = (commands, out = None, *, speed_lower = None, speed_upper = None,
+                        tilt_lower = None, tilt_upper = None),
+           text_signature = "($self, commands, out=None, *, speed_lower=None, \
+                             speed_upper=None, tilt_lower=None, tilt_upper=None)")]
     fn allocate_batch(
         &self,
         commands: &Bound<'_, PyAny>,
         out: Option<&Bound<'_, PyAny>>,
+        speed_lower: Option<&Bound<'_, PyAny>>,
+        speed_upper: Option<&Bound<'_, PyAny>>,
+        tilt_lower: Option<&Bound<'_, PyAny>>,
+        tilt_upper: Option<&Bound<'_, PyAny>>,
     ) -> Result<Py<PyTiltBatch>> {
-        tilt_many(&self.solver, self.vehicle.len(), commands, out)
+        let bounds = BoundsArgs {
+            speed_lower,
+            speed_upper,
+            tilt_lower,
+            tilt_upper,
+        };
+        tilt_many(&self.solver, &self.vehicle, commands, out, &bounds)
     }
     /// W of wrench_error: the solver methods' default, torques 10× forces, shape (6,).
     #[getter]

@@ -23,6 +23,18 @@ struct Row {
     b: f64,
 }
 
+impl Row {
+    /// The half-plane on variables `var, var + 1`, normalised.
+    fn new(var: usize, (a, b): &HalfPlane) -> Self {
+        let norm = a[0].hypot(a[1]);
+        Self {
+            var,
+            a: [a[0] / norm, a[1] / norm],
+            b: b / norm,
+        }
+    }
+}
+
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum ActiveSetStatus {
@@ -107,16 +119,7 @@ impl ActiveSet {
         let rows: Vec<Row> = planes
             .iter()
             .enumerate()
-            .flat_map(|(i, p)| {
-                p.iter().map(move |(a, b)| {
-                    let norm = a[0].hypot(a[1]);
-                    Row {
-                        var: 2 * i,
-                        a: [a[0] / norm, a[1] / norm],
-                        b: b / norm,
-                    }
-                })
-            })
+            .flat_map(|(i, p)| p.iter().map(move |plane| Row::new(2 * i, plane)))
             .collect();
         let mut solver = Self {
             dim,
@@ -531,6 +534,18 @@ impl ActiveSet {
             if self.add(me + j) {
                 put(&mut self.lambda, self.w.len() - 1, t);
             }
+        }
+    }
+
+    /// Rewrites the inequalities (as many, in the order given to [`new`](Self::new)) for a
+    /// call's bounds. The working set stays, refactored (so the next call warm-starts from
+    /// it), or is dropped if it no longer factors.
+    pub fn set_planes(&mut self, planes: &[HalfPlane]) {
+        for (row, plane) in self.rows.iter_mut().zip(planes) {
+            *row = Row::new(row.var, plane);
+        }
+        if !self.refactor() {
+            self.reset();
         }
     }
 

@@ -4,7 +4,10 @@ use clarabel::solver::SolverStatus;
 
 use crate::error::TiltError;
 use crate::problem::{ExactProblem, Outcome, RelaxedProblem};
-use crate::sets::{clip, on_bounds, speed_and_tilt, upright, violations, ThrustSet};
+use crate::sets::{
+    bounds_of, check_rotor_bounds, clip, on_bounds, speed_and_tilt, upright, violations,
+    RotorBounds, ThrustSet,
+};
 use crate::settings::TiltSettings;
 use crate::shortcut::Unconstrained;
 use crate::vehicle::{TiltRotorVehicle, MAX_ROTORS};
@@ -75,9 +78,10 @@ fn infeasible(status: SolverStatus) -> bool {
 /// One allocation for an `n`-rotor vehicle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TiltAllocation {
-    /// Rotor speed commands `ω_i`, rad/s, within `[ω_min, ω_max]`.
+    /// Rotor speed commands `ω_i`, rad/s, within `[ω_min, ω_max]` (the call's
+    /// [`RotorBounds`] when given).
     pub omega: Vec<f64>,
-    /// Tilt commands `ε_i`, rad, within `[−ε_max, ε_max]`.
+    /// Tilt commands `ε_i`, rad, within `[−ε_max, ε_max]` (the call's bounds when given).
     pub tilt: Vec<f64>,
     /// Planar thrust `(f_y, f_z)` per rotor in rotor axes, N, from `omega` and `tilt`.
     pub thrust: Vec<[f64; 2]>,
@@ -118,9 +122,11 @@ pub struct TiltAllocation {
     /// ([`TiltRotorVehicle::max_wrench`]), so the solver's tolerance never counts.
     pub saturated: bool,
     /// Per rotor: on a speed bound (`ω_min`, `ω_max`, or the floor or upper boundary of its
-    /// convex set `C_i`), within [`crate::ON_BOUND_TOLERANCE`].
+    /// convex set `C_i`; those of the call's bounds when given), within
+    /// [`crate::ON_BOUND_TOLERANCE`].
     pub speed_bound: Vec<bool>,
-    /// Per rotor: on its tilt bound `|ε| = ε_max`, within [`crate::ON_BOUND_TOLERANCE`].
+    /// Per rotor: on its tilt bound `|ε| = ε_max` (`ε_lo` or `ε_hi` of the call's bounds
+    /// when given), within [`crate::ON_BOUND_TOLERANCE`].
     pub tilt_bound: Vec<bool>,
 }
 
@@ -149,8 +155,14 @@ impl TiltAllocation {
     }
 
     /// Fills what explains the result, from the command `u`: the wrench error, the limit
-    /// flags and the rotors on a bound.
-    fn explain(&mut self, vehicle: &TiltRotorVehicle, u: &[f64; 6], limits: &Limits) {
+    /// flags and the rotors on a bound (of the call's `bounds`, by default the vehicle's).
+    fn explain(
+        &mut self,
+        vehicle: &TiltRotorVehicle,
+        bounds: Option<&[RotorBounds]>,
+        u: &[f64; 6],
+        limits: &Limits,
+    ) {
         let residual: [f64; 6] = core::array::from_fn(|k| {
             let (a, c) = (
                 self.achieved.get(k).copied().unwrap_or(0.0),
@@ -183,18 +195,16 @@ impl TiltAllocation {
         let n = vehicle.len();
         self.speed_bound.resize(n, false);
         self.tilt_bound.resize(n, false);
-        let rotors = vehicle
-            .rotors()
-            .iter()
-            .zip(self.omega.iter().zip(&self.tilt));
+        let rotors = bounds_of(vehicle, bounds).zip(self.omega.iter().zip(&self.tilt));
         let flags = self.speed_bound.iter_mut().zip(self.tilt_bound.iter_mut());
-        for ((rotor, (omega, tilt)), (speed, tilt_flag)) in rotors.zip(flags) {
-            (*speed, *tilt_flag) = on_bounds(rotor, limits.thrust_set, *omega, *tilt);
+        for (((rotor, b), (omega, tilt)), (speed, tilt_flag)) in rotors.zip(flags) {
+            (*speed, *tilt_flag) = on_bounds(rotor, &b, limits.thrust_set, *omega, *tilt);
         }
     }
 
-    /// Fills speeds, tilts, thrusts, wrench and violations from the raw thrust vector `x`.
-    fn finish(&mut self, vehicle: &TiltRotorVehicle, x: &[f64]) {
+    /// Fills speeds, tilts, thrusts, wrench and violations from the raw thrust vector `x`,
+    /// clipped to the call's `bounds` (by default the vehicle's).
+    fn finish(&mut self, vehicle: &TiltRotorVehicle, bounds: Option<&[RotorBounds]>, x: &[f64]) {
         let n = vehicle.len();
         self.omega.resize(n, 0.0);
         self.tilt.resize(n, 0.0);
@@ -206,11 +216,12 @@ impl TiltAllocation {
             .zip(self.tilt.iter_mut())
             .zip(self.thrust.iter_mut());
         let (pairs, _) = x.as_chunks::<2>();
-        for ((rotor, f), ((omega, tilt), thrust)) in vehicle.rotors().iter().zip(pairs).zip(outputs)
+        for (((rotor, b), f), ((omega, tilt), thrust)) in
+            bounds_of(vehicle, bounds).zip(pairs).zip(outputs)
         {
             let (raw_omega, raw_tilt) = speed_and_tilt(rotor, *f);
-            self.violations += violations(rotor, raw_omega, raw_tilt);
-            (*omega, *tilt, *thrust) = clip(rotor, raw_omega, raw_tilt);
+            self.violations += violations(&b, raw_omega, raw_tilt);
+            (*omega, *tilt, *thrust) = clip(rotor, &b, raw_omega, raw_tilt);
         }
         self.achieved = vehicle.wrench(self.thrust.as_flattened());
     }
@@ -262,9 +273,15 @@ pub trait TiltAllocate {
     /// The vehicle allocated for.
     fn vehicle(&self) -> &TiltRotorVehicle;
 
-    /// The method itself: fills `out`'s speeds, tilts, thrusts, wrench, status, cost,
-    /// iterations and violations (what [`allocate_into`](Self::allocate_into) then explains).
-    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError>;
+    /// The method itself, within the call's `bounds` (checked; `None`: the vehicle's): fills
+    /// `out`'s speeds, tilts, thrusts, wrench, status, cost, iterations and violations (what
+    /// [`allocate_within_into`](Self::allocate_within_into) then explains).
+    fn solve_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError>;
 
     /// The wrench weights `W` of [`TiltAllocation::wrench_error`].
     fn wrench_weights(&self) -> [f64; 6];
@@ -302,27 +319,63 @@ pub trait TiltAllocate {
         u: &[f64; 6],
         out: &mut TiltAllocation,
     ) -> Result<(), TiltError> {
+        self.allocate_row_within_into(u, None, out)
+    }
+
+    /// [`allocate_row_into`](Self::allocate_row_into) within per-call bounds.
+    fn allocate_row_within_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
         self.forget_command();
-        self.allocate_into(u, out)
+        self.allocate_within_into(u, bounds, out)
     }
 
     /// Allocates `u` into `out` (sized for this vehicle by [`TiltAllocation::new`]; resized
     /// if not), reusing its buffers.
     fn allocate_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
-        self.solve_into(u, out)?;
+        self.allocate_within_into(u, None, out)
+    }
+
+    /// Allocates `u` into `out` within per-call `bounds`, one per rotor (`None`: the
+    /// vehicle's own limits, exactly as [`allocate_into`](Self::allocate_into)): every
+    /// speed and tilt returned lies inside them, and the convex set `C` of the call is built
+    /// on them. Bad bounds are refused before anything changes.
+    fn allocate_within_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
+        if let Some(b) = bounds {
+            check_rotor_bounds(self.vehicle(), b, None)?;
+        }
+        self.solve_into(u, bounds, out)?;
         let limits = Limits {
             wrench_weights: self.wrench_weights(),
             tolerance: self.limit_tolerance(),
             thrust_set: self.thrust_set(),
         };
-        out.explain(self.vehicle(), u, &limits);
+        out.explain(self.vehicle(), bounds, u, &limits);
         Ok(())
     }
 
     /// Allocates `u`.
     fn allocate(&mut self, u: &[f64; 6]) -> Result<TiltAllocation, TiltError> {
+        self.allocate_within(u, None)
+    }
+
+    /// Allocates `u` within per-call `bounds` (see
+    /// [`allocate_within_into`](Self::allocate_within_into)).
+    fn allocate_within(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+    ) -> Result<TiltAllocation, TiltError> {
         let mut out = TiltAllocation::new(self.vehicle().len());
-        self.allocate_into(u, &mut out)?;
+        self.allocate_within_into(u, bounds, &mut out)?;
         Ok(out)
     }
 }
@@ -385,6 +438,31 @@ impl Memory {
     }
 }
 
+/// The per-call bounds the programs hold (at first the vehicle's), rewritten into them
+/// only when a call brings others: a stream without per-call bounds never touches them.
+#[derive(Debug)]
+struct InForce {
+    bounds: Vec<RotorBounds>,
+}
+
+impl InForce {
+    fn new(vehicle: &TiltRotorVehicle) -> Self {
+        Self {
+            bounds: vehicle.rotors().iter().map(RotorBounds::of).collect(),
+        }
+    }
+
+    /// Makes `bounds` (`None`: the vehicle's) those in force; whether they changed.
+    fn update(&mut self, vehicle: &TiltRotorVehicle, bounds: Option<&[RotorBounds]>) -> bool {
+        let mut changed = false;
+        for (slot, (_, b)) in self.bounds.iter_mut().zip(bounds_of(vehicle, bounds)) {
+            changed |= *slot != b;
+            *slot = b;
+        }
+        changed
+    }
+}
+
 /// Relative wrench error below which the relaxed and pseudo-inverse results count as solved.
 const WRENCH_TOLERANCE: f64 = 1e-6;
 
@@ -407,7 +485,7 @@ fn within_reach(u: &[f64; 6], vehicle: &TiltRotorVehicle) -> bool {
 fn run_fallback(
     problem: &mut RelaxedProblem,
     memory: &mut Memory,
-    vehicle: &TiltRotorVehicle,
+    (vehicle, bounds): (&TiltRotorVehicle, &[RotorBounds]),
     u: &[f64; 6],
     earlier: Option<TiltStatus>,
     out: &mut TiltAllocation,
@@ -416,7 +494,7 @@ fn run_fallback(
     out.iterations += outcome.iterations;
     let status = outcome.status;
     let accepted = memory.offer(&outcome);
-    out.finish(vehicle, memory.returned(accepted));
+    out.finish(vehicle, Some(bounds), memory.returned(accepted));
     out.cost = problem.objective(out.thrust.as_flattened());
     out.status = if !accepted {
         earlier.unwrap_or(TiltStatus::failure(status))
@@ -438,6 +516,7 @@ pub struct TiltAllocator {
     fallback: RelaxedProblem,
     unconstrained: Option<Unconstrained>,
     memory: Memory,
+    in_force: InForce,
 }
 
 impl TiltAllocator {
@@ -453,6 +532,7 @@ impl TiltAllocator {
                 None
             },
             memory: Memory::new(&vehicle),
+            in_force: InForce::new(&vehicle),
             vehicle,
             settings,
         })
@@ -465,7 +545,11 @@ impl TiltAllocator {
 
     /// Fills `out` from Problem 2's solution, now in the candidate.
     fn finish_exact(&mut self, out: &mut TiltAllocation, iterations: u32) {
-        out.finish(&self.vehicle, &self.memory.candidate);
+        out.finish(
+            &self.vehicle,
+            Some(&self.in_force.bounds),
+            &self.memory.candidate,
+        );
         out.cost = self
             .exact
             .objective(out.thrust.as_flattened(), &self.memory.previous);
@@ -513,8 +597,21 @@ impl TiltAllocate for TiltAllocator {
         }
     }
 
-    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    fn solve_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
         check_finite(u)?;
+        if self.in_force.update(&self.vehicle, bounds) {
+            let (vehicle, b) = (&self.vehicle, &self.in_force.bounds);
+            self.exact.set_bounds(vehicle, b);
+            self.fallback.set_bounds(vehicle, b);
+            if let Some(shortcut) = self.unconstrained.as_mut() {
+                shortcut.set_bounds(vehicle, b);
+            }
+        }
         // Beyond reach Problem 2 is infeasible: straight to the fallback, and Clarabel never
         // sees a huge `b`.
         let reachable = within_reach(u, &self.vehicle);
@@ -541,7 +638,7 @@ impl TiltAllocate for TiltAllocator {
         run_fallback(
             &mut self.fallback,
             &mut self.memory,
-            &self.vehicle,
+            (&self.vehicle, &self.in_force.bounds),
             u,
             failure,
             out,
@@ -558,6 +655,7 @@ pub struct TiltRelaxed {
     settings: TiltSettings,
     problem: RelaxedProblem,
     memory: Memory,
+    in_force: InForce,
 }
 
 impl TiltRelaxed {
@@ -567,6 +665,7 @@ impl TiltRelaxed {
         Ok(Self {
             problem: RelaxedProblem::new(&vehicle, &settings)?,
             memory: Memory::new(&vehicle),
+            in_force: InForce::new(&vehicle),
             vehicle,
             settings,
         })
@@ -617,13 +716,22 @@ impl TiltAllocate for TiltRelaxed {
         }
     }
 
-    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    fn solve_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
         check_finite(u)?;
+        if self.in_force.update(&self.vehicle, bounds) {
+            self.problem
+                .set_bounds(&self.vehicle, &self.in_force.bounds);
+        }
         out.iterations = 0;
         run_fallback(
             &mut self.problem,
             &mut self.memory,
-            &self.vehicle,
+            (&self.vehicle, &self.in_force.bounds),
             u,
             None,
             out,
@@ -633,7 +741,7 @@ impl TiltAllocate for TiltRelaxed {
 }
 
 /// The pseudo-inverse allocator the paper compares with: `x = Γ⁺ u`, then speeds and tilts
-/// clipped to their limits.
+/// clipped to their limits (a call's bounds, when given).
 #[derive(Debug, Clone)]
 pub struct TiltPseudoInverse {
     vehicle: TiltRotorVehicle,
@@ -684,7 +792,12 @@ impl TiltAllocate for TiltPseudoInverse {
 
     fn forget_command(&mut self) {}
 
-    fn solve_into(&mut self, u: &[f64; 6], out: &mut TiltAllocation) -> Result<(), TiltError> {
+    fn solve_into(
+        &mut self,
+        u: &[f64; 6],
+        bounds: Option<&[RotorBounds]>,
+        out: &mut TiltAllocation,
+    ) -> Result<(), TiltError> {
         check_finite(u)?;
         let pinv = self.vehicle.effectiveness_pinv();
         for (x, row) in self.x.iter_mut().zip(pinv.row_iter()) {
@@ -692,7 +805,7 @@ impl TiltAllocate for TiltPseudoInverse {
         }
         out.iterations = 0;
         out.cost = 0.0;
-        out.finish(&self.vehicle, &self.x);
+        out.finish(&self.vehicle, bounds, &self.x);
         out.status = if out.violations == 0 && produced(u, &out.achieved) {
             TiltStatus::Solved
         } else {

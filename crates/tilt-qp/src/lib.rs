@@ -38,7 +38,7 @@ pub use allocator::{
     TiltStatus, CLOSED_FORM_LIMIT_TOLERANCE, SOLVER_LIMIT_TOLERANCE,
 };
 pub use error::TiltError;
-pub use parallel::allocate_split;
-pub use sets::{ThrustSet, BOUND_TOLERANCE, ON_BOUND_TOLERANCE};
+pub use parallel::{allocate_split, allocate_split_within, BatchBounds};
+pub use sets::{check_rotor_bounds, RotorBounds, ThrustSet, BOUND_TOLERANCE, ON_BOUND_TOLERANCE};
 pub use settings::TiltSettings;
 pub use vehicle::{Rotor, TiltRotorVehicle, MAX_ROTORS};

@@ -7,8 +7,9 @@ use nalgebra::DMatrix;
 
 use crate::active_set::{ActiveSet, ActiveSetStatus};
 use crate::error::TiltError;
-use crate::sets::{half_planes, ThrustSet};
+use crate::sets::{half_planes, half_planes_within, thrust_cap, HalfPlane, RotorBounds, ThrustSet};
 use crate::settings::TiltSettings;
+use crate::vehicle::Rotor;
 use crate::vehicle::TiltRotorVehicle;
 
 /// A Clarabel problem whose leading entries of `b` and all of `q` are rewritten in place
@@ -86,6 +87,14 @@ impl Conic {
         }
         let data = self.q_index.iter().zip(self.q.iter());
         self.healthy &= self.solver.update_q(&data).is_ok();
+    }
+
+    /// Rewrites the data of `C` (same pattern) from `layout`'s values.
+    fn set_thrust_set(&mut self, layout: &SetLayout) {
+        let a = layout.a_index.iter().zip(layout.a_values.iter());
+        self.healthy &= self.solver.update_A(&a).is_ok();
+        let b = layout.b_index.iter().zip(layout.b_values.iter());
+        self.healthy &= self.solver.update_b(&b).is_ok();
     }
 
     fn solve(&mut self) -> Outcome<'_> {
@@ -187,6 +196,8 @@ fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
 /// The constraint rows of `C = C_1 × … × C_n` appended below `start` rows, with their `b`
 /// and cones: the half-planes of every rotor, then one 3-row second-order cone per rotor
 /// (`(f_max, f_y, f_z) ∈ SOC`) for the exact set. `columns` holds the `2n` columns of `A`.
+/// Returns where the set's data goes, to be located in `A` once it is built
+/// ([`SetLayout::new`]).
 fn thrust_set_rows(
     vehicle: &TiltRotorVehicle,
     set: ThrustSet,
@@ -194,14 +205,28 @@ fn thrust_set_rows(
     columns: &mut [Vec<(usize, f64)>],
     b: &mut Vec<f64>,
     cones: &mut Vec<SupportedConeT<f64>>,
-) {
+) -> SetLayout {
+    let mut layout = SetLayout {
+        a_index: Vec::new(),
+        a_values: Vec::new(),
+        b_index: Vec::new(),
+        b_values: Vec::new(),
+        planes: Vec::new(),
+        rotor_planes: Vec::new(),
+        set,
+    };
     let mut row = start;
     let mut linear = 0;
     let (pairs, _) = columns.as_chunks_mut::<2>();
-    for ([fy, fz], rotor) in pairs.iter_mut().zip(vehicle.rotors()) {
+    for (i, ([fy, fz], rotor)) in pairs.iter_mut().zip(vehicle.rotors()).enumerate() {
         for (a, bound) in half_planes(rotor, set) {
+            // (column, position in it) for now; an index into `nzval` in `SetLayout::new`.
+            layout
+                .a_index
+                .extend([2 * i, fy.len(), 2 * i + 1, fz.len()]);
             fy.push((row, a[0]));
             fz.push((row, a[1]));
+            layout.b_index.push(b.len());
             b.push(bound);
             row += 1;
             linear += 1;
@@ -212,9 +237,84 @@ fn thrust_set_rows(
         for ([fy, fz], rotor) in pairs.iter_mut().zip(vehicle.rotors()) {
             fy.push((row + 1, -1.0));
             fz.push((row + 2, -1.0));
+            layout.b_index.push(b.len());
             b.extend([rotor.thrust_max(), 0.0, 0.0]);
             cones.push(SupportedConeT::SecondOrderConeT(3));
             row += 3;
+        }
+    }
+    layout
+}
+
+/// Where the data of `C` sits in a program, so that a call's bounds rewrite it in place (the
+/// pattern of `A` and the rows never change): per rotor and half-plane the `nzval` indices
+/// of its two entries in `A` and its row of `b`, then per rotor the row of its cone's
+/// radius `k_f ω_hi²`; with buffers for the values.
+#[derive(Debug)]
+struct SetLayout {
+    a_index: Vec<usize>,
+    a_values: Vec<f64>,
+    b_index: Vec<usize>,
+    b_values: Vec<f64>,
+    /// Every rotor's half-planes in order (for the active set), and one rotor's.
+    planes: Vec<HalfPlane>,
+    rotor_planes: Vec<HalfPlane>,
+    set: ThrustSet,
+}
+
+impl SetLayout {
+    /// Turns the `(column, position)` pairs of [`thrust_set_rows`] into `nzval` indices of `a`.
+    fn locate(mut self, a: &CscMatrix<f64>) -> Self {
+        let pairs: Vec<usize> = self
+            .a_index
+            .as_chunks::<2>()
+            .0
+            .iter()
+            .map(|&[column, position]| a.colptr.get(column).copied().unwrap_or(0) + position)
+            .collect();
+        self.a_values = vec![0.0; pairs.len()];
+        self.a_index = pairs;
+        self.b_values = vec![0.0; self.b_index.len()];
+        self
+    }
+
+    /// Fills the values for `bounds` (one per rotor).
+    fn fill(&mut self, rotors: &[Rotor], bounds: &[RotorBounds]) {
+        self.planes.clear();
+        for (rotor, b) in rotors.iter().zip(bounds) {
+            half_planes_within(rotor, b, self.set, &mut self.rotor_planes);
+            self.planes.extend_from_slice(&self.rotor_planes);
+        }
+        let (a_pairs, _) = self.a_values.as_chunks_mut::<2>();
+        for ((slot, bound), (a, value)) in a_pairs
+            .iter_mut()
+            .zip(self.b_values.iter_mut())
+            .zip(&self.planes)
+        {
+            *slot = *a;
+            *bound = *value;
+        }
+        let caps = self
+            .b_values
+            .get_mut(self.planes.len()..)
+            .unwrap_or_default();
+        for (slot, (rotor, b)) in caps.iter_mut().zip(rotors.iter().zip(bounds)) {
+            *slot = thrust_cap(rotor, b);
+        }
+    }
+
+    /// Writes the values into `conic` and, if there is one, the active set.
+    fn write(
+        &mut self,
+        conic: &mut Conic,
+        active: Option<&mut ActiveSet>,
+        vehicle: &TiltRotorVehicle,
+        bounds: &[RotorBounds],
+    ) {
+        self.fill(vehicle.rotors(), bounds);
+        conic.set_thrust_set(self);
+        if let Some(active) = active {
+            active.set_planes(&self.planes);
         }
     }
 }
@@ -249,6 +349,7 @@ fn check_bound(name: &'static str, bound: f64) -> Result<(), TiltError> {
 pub(crate) struct ExactProblem {
     conic: Conic,
     active: Option<ActiveSet>,
+    layout: SetLayout,
     /// The active set's linear term `−2λ x_prev`.
     c: Vec<f64>,
     /// `D = diag(w_i + λ)`.
@@ -277,7 +378,7 @@ impl ExactProblem {
             .collect();
         let mut b = vec![0.0; 6];
         let mut cones = vec![SupportedConeT::ZeroConeT(6)];
-        thrust_set_rows(
+        let layout = thrust_set_rows(
             vehicle,
             settings.thrust_set,
             6,
@@ -286,6 +387,7 @@ impl ExactProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
+        let layout = layout.locate(&a);
         // Clarabel's ½ xᵀ P x: P = 2D.
         let p_columns: Vec<Vec<(usize, f64)>> = diagonal
             .iter()
@@ -307,10 +409,17 @@ impl ExactProblem {
         Ok(Self {
             conic,
             active: active_set_for(vehicle, settings, &hessian, gamma_rows),
+            layout,
             c: vec![0.0; 2 * n],
             diagonal,
             smoothing: lambda,
         })
+    }
+
+    /// Rebuilds `C` in place on one call's bounds (one per rotor).
+    pub fn set_bounds(&mut self, vehicle: &TiltRotorVehicle, bounds: &[RotorBounds]) {
+        self.layout
+            .write(&mut self.conic, self.active.as_mut(), vehicle, bounds);
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {
@@ -353,6 +462,7 @@ const ACTIVE_SET_REACH: f64 = 100.0;
 pub(crate) struct RelaxedProblem {
     conic: Conic,
     active: Option<ActiveSet>,
+    layout: SetLayout,
     /// The active set's linear term `q`, unscaled.
     c: Vec<f64>,
     /// The largest component of any wrench the vehicle can produce.
@@ -439,7 +549,7 @@ impl RelaxedProblem {
         let p = csc(2 * n, &upper);
         let mut columns = vec![Vec::new(); 2 * n];
         let (mut b, mut cones) = (Vec::new(), Vec::new());
-        thrust_set_rows(
+        let layout = thrust_set_rows(
             vehicle,
             settings.thrust_set,
             0,
@@ -448,6 +558,7 @@ impl RelaxedProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
+        let layout = layout.locate(&a);
         let mut conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
         // Clarabel equilibrates an updated `P` in one pass, set-up's in several: the last
         // bits differ. Written through the update once now, `P` holds the same bits in a
@@ -457,6 +568,7 @@ impl RelaxedProblem {
         Ok(Self {
             conic,
             active: active_set_for(vehicle, settings, &hessian, Vec::new()),
+            layout,
             c: vec![0.0; 2 * n],
             reach: vehicle.max_wrench().iter().fold(0.0f64, |m, r| m.max(*r)),
             hessian,
@@ -469,6 +581,12 @@ impl RelaxedProblem {
             q_unit: vec![0.0; 2 * n],
             sigma: 1.0,
         })
+    }
+
+    /// Rebuilds `C` in place on one call's bounds (one per rotor).
+    pub fn set_bounds(&mut self, vehicle: &TiltRotorVehicle, bounds: &[RotorBounds]) {
+        self.layout
+            .write(&mut self.conic, self.active.as_mut(), vehicle, bounds);
     }
 
     pub fn solve(&mut self, u: &[f64; 6], previous: &[f64]) -> Outcome<'_> {

@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use crate::error::TiltError;
-use crate::sets::{half_planes, HalfPlane, ThrustSet};
+use crate::sets::{half_planes, half_planes_within, thrust_cap, HalfPlane, RotorBounds, ThrustSet};
 use crate::settings::TiltSettings;
 use crate::vehicle::TiltRotorVehicle;
 
@@ -16,8 +16,10 @@ pub(crate) struct Unconstrained {
     m: Vec<[f64; 6]>,
     /// `K`, row-major, 2n × 2n; empty without smoothing.
     k: Vec<Vec<f64>>,
-    /// Per rotor: the linear part of `C_i` and, for the cone, `f_max`.
+    /// Per rotor: the linear part of `C_i` and, for the cone, `f_max` (those of the call's
+    /// bounds once they differ from the vehicle's).
     sets: Vec<(Vec<HalfPlane>, Option<f64>)>,
+    thrust_set: ThrustSet,
     /// The last candidate.
     x: Vec<f64>,
 }
@@ -85,8 +87,22 @@ impl Unconstrained {
             m,
             k,
             sets,
+            thrust_set: settings.thrust_set,
             x: vec![0.0; n2],
         })
+    }
+
+    /// Rebuilds `C` on one call's bounds (one per rotor), in place.
+    pub fn set_bounds(&mut self, vehicle: &TiltRotorVehicle, bounds: &[RotorBounds]) {
+        let set = self.thrust_set;
+        for ((planes, cone), (rotor, b)) in self
+            .sets
+            .iter_mut()
+            .zip(vehicle.rotors().iter().zip(bounds))
+        {
+            half_planes_within(rotor, b, set, planes);
+            *cone = (set == ThrustSet::Soc).then(|| thrust_cap(rotor, b));
+        }
     }
 
     /// The unconstrained optimum if it lies in `C` (strictly, so rounding cannot put it
