@@ -109,15 +109,18 @@ proptest! {
     /// inside them too (no violation before the clip).
     #[test]
     fn results_stay_inside_per_call_bounds(
-        u in prop::array::uniform6(prop_oneof![-20.0..20.0f64, -1e4..1e4f64]),
-        lift in 0.0..15.0f64,
+        unit in prop::array::uniform6(-1.0..1.0f64),
+        scale in prop_oneof![Just(0.02), Just(0.1), Just(0.5), Just(3.0), Just(1e4)],
+        lift in 0.0..0.7f64,
         draws in prop::collection::vec(prop::array::uniform4(prop_oneof![0.0..1.0f64, Just(0.5)]), 6),
         set in sets(),
     ) {
         let vehicle = paper();
         let bounds = sub_intervals(&vehicle, &draws);
-        let mut u = u;
-        u[2] += lift;
+        // Commands scaled to the vehicle's reach: near hover, at the edge, far beyond.
+        let reach = vehicle.max_wrench();
+        let mut u: [f64; 6] = std::array::from_fn(|j| unit[j] * scale * reach[j]);
+        u[2] += lift * reach[2];
         for (k, m) in methods(&vehicle, set).iter_mut().enumerate() {
             // Twice: the second call finds the bounds already in force.
             for _ in 0..2 {
