@@ -294,7 +294,8 @@ fn bad_bounds_are_refused_and_leave_state_intact() {
     let vehicle = paper();
     let r0 = vehicle.rotors()[0].clone();
     let u = stream(&vehicle, 3);
-    let cases: Vec<(Box<dyn Fn(&mut RotorBounds)>, &str)> = vec![
+    type Spoil = Box<dyn Fn(&mut RotorBounds)>;
+    let cases: Vec<(Spoil, &str)> = vec![
         (Box::new(|b| b.speed[0] = f64::NAN), "speed_lower[2]"),
         (Box::new(|b| b.speed[1] = f64::INFINITY), "speed_upper[2]"),
         (
