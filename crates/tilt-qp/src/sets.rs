@@ -91,9 +91,14 @@ pub fn check_rotor_bounds(
                 "speed",
                 b.speed,
                 [rotor.omega_min, rotor.omega_max],
-                "omega",
+                "omega_min, omega_max",
             ),
-            ("tilt", b.tilt, [-rotor.tilt_max, rotor.tilt_max], "tilt"),
+            (
+                "tilt",
+                b.tilt,
+                [-rotor.tilt_max, rotor.tilt_max],
+                "-tilt_max, tilt_max",
+            ),
         ];
         for (kind, [lo, hi], [min, max], limit) in limits {
             for (side, v) in [("lower", lo), ("upper", hi)] {
@@ -104,7 +109,7 @@ pub fn check_rotor_bounds(
                 if v < min || v > max {
                     return Err(TiltError::described(
                         name,
-                        format!("{v:?}, outside the rotor's [{limit}_min, {limit}_max] = [{min:?}, {max:?}]"),
+                        format!("{v:?}, outside the rotor's [{limit}] = [{min:?}, {max:?}]"),
                         "inside the rotor's own limits",
                     ));
                 }
