@@ -388,7 +388,9 @@ type BoundsPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 /// Per-call bounds from rate limits: ([u⁻ − r dt, u⁻ + r dt] ∩ [lower, upper]) per rotor, as
 /// (lower, upper) arrays of shape (n,). previous: u⁻ (n,); rate: per second, scalar or (n,);
 /// dt: s; lower, upper: the box, scalars or (n,). A previous command outside the box by
-/// more than r dt is pinned to the nearest box edge (the box wins; never empty).
+/// more than r dt is pinned to the nearest box edge (the box wins; never empty). The same
+/// for the tilt allocators' per-call bounds: previous speeds with (omega_min, omega_max)
+/// give speed_lower/speed_upper, previous tilts with (-tilt_max, tilt_max) tilt_lower/upper.
 #[pyfunction]
 #[pyo3(name = "rate_bounds", signature = (previous, rate, dt, lower, upper))]
 fn rate_bounds_py<'py>(

@@ -322,13 +322,17 @@ pub trait TiltAllocate {
         self.allocate_row_within_into(u, None, out)
     }
 
-    /// [`allocate_row_into`](Self::allocate_row_into) within per-call bounds.
+    /// [`allocate_row_into`](Self::allocate_row_into) within per-call bounds (bad ones are
+    /// refused before the command is forgotten).
     fn allocate_row_within_into(
         &mut self,
         u: &[f64; 6],
         bounds: Option<&[RotorBounds]>,
         out: &mut TiltAllocation,
     ) -> Result<(), TiltError> {
+        if let Some(b) = bounds {
+            check_rotor_bounds(self.vehicle(), b, None)?;
+        }
         self.forget_command();
         self.allocate_within_into(u, bounds, out)
     }

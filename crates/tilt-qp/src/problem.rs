@@ -9,8 +9,7 @@ use crate::active_set::{ActiveSet, ActiveSetStatus};
 use crate::error::TiltError;
 use crate::sets::{half_planes, half_planes_within, thrust_cap, HalfPlane, RotorBounds, ThrustSet};
 use crate::settings::TiltSettings;
-use crate::vehicle::Rotor;
-use crate::vehicle::TiltRotorVehicle;
+use crate::vehicle::{Rotor, TiltRotorVehicle};
 
 /// A Clarabel problem whose leading entries of `b` and all of `q` are rewritten in place
 /// between solves.
@@ -197,7 +196,7 @@ fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
 /// and cones: the half-planes of every rotor, then one 3-row second-order cone per rotor
 /// (`(f_max, f_y, f_z) ∈ SOC`) for the exact set. `columns` holds the `2n` columns of `A`.
 /// Returns where the set's data goes, to be located in `A` once it is built
-/// ([`SetLayout::new`]).
+/// ([`SetLayout::locate`]).
 fn thrust_set_rows(
     vehicle: &TiltRotorVehicle,
     set: ThrustSet,
@@ -220,7 +219,7 @@ fn thrust_set_rows(
     let (pairs, _) = columns.as_chunks_mut::<2>();
     for (i, ([fy, fz], rotor)) in pairs.iter_mut().zip(vehicle.rotors()).enumerate() {
         for (a, bound) in half_planes(rotor, set) {
-            // (column, position in it) for now; an index into `nzval` in `SetLayout::new`.
+            // (column, position in it) for now; an index into `nzval` in `SetLayout::locate`.
             layout
                 .a_index
                 .extend([2 * i, fy.len(), 2 * i + 1, fz.len()]);

@@ -344,3 +344,60 @@ fn bad_bounds_are_refused_and_leave_state_intact() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A batch with one set of bounds per row, split over several states, gives each row what
+/// one state gives it row by row, bit for bit (but for the active set's iteration count,
+/// which depends on the rows before).
+#[test]
+fn split_batches_with_per_row_bounds_match_one_state() {
+    let vehicle = paper();
+    let u = stream(&vehicle, 30);
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut draw = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let bounds: Vec<RotorBounds> = (0..u.len())
+        .flat_map(|_| {
+            let draws: Vec<[f64; 4]> = (0..6).map(|_| [draw(), draw(), draw(), draw()]).collect();
+            sub_intervals(&vehicle, &draws)
+        })
+        .collect();
+    let bits = |r: &TiltAllocation| {
+        format!(
+            "{:?}",
+            TiltAllocation {
+                iterations: 0,
+                ..r.clone()
+            }
+        )
+    };
+    for set in [ThrustSet::Soc, ThrustSet::Polytope { facets: 8 }] {
+        let settings = TiltSettings::default().with_thrust_set(set);
+        let fresh = || TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
+        let mut one = fresh();
+        let mut out = TiltAllocation::new(6);
+        let want: Vec<String> = u
+            .iter()
+            .zip(bounds.chunks(6))
+            .map(|(u, b)| {
+                one.allocate_row_within_into(u, Some(b), &mut out).unwrap();
+                bits(&out)
+            })
+            .collect();
+        let mut states: Vec<TiltAllocator> = (0..3).map(|_| fresh()).collect();
+        let mut refs: Vec<&mut TiltAllocator> = states.iter_mut().collect();
+        let mut sinks = vec![Vec::new(); 3];
+        tilt_qp::allocate_split_within(
+            &mut refs,
+            &u,
+            tilt_qp::BatchBounds::PerRow(&bounds),
+            &mut sinks,
+            |s: &mut Vec<String>, r| s.push(bits(r)),
+        )
+        .unwrap();
+        assert_eq!(sinks.concat(), want, "{set:?}");
+    }
+}
