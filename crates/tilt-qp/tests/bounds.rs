@@ -134,20 +134,26 @@ proptest! {
     }
 
     /// A command some thrusts inside the per-call set produce is solved exactly by the
-    /// proposed allocator, within the bounds, on every path (shortcut, active set, cone).
+    /// proposed allocator, within the bounds, on every path (shortcut, active set, Clarabel
+    /// on the cone and on the polytope).
     #[test]
     fn producible_within_bounds_is_solved(
         draws in prop::collection::vec(prop::array::uniform4(0.0..1.0f64), 6),
         points in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 6),
         set in sets(),
         shortcut in any::<bool>(),
+        active_set in any::<bool>(),
     ) {
         let vehicle = paper();
         let bounds = sub_intervals(&vehicle, &draws);
         let x = inside(&vehicle, &bounds, set, &points);
         prop_assume!(x.is_some());
         let u = vehicle.wrench(&x.unwrap_or_default());
-        let settings = TiltSettings { shortcut, ..TiltSettings::default().with_thrust_set(set) };
+        let settings = TiltSettings {
+            shortcut,
+            active_set,
+            ..TiltSettings::default().with_thrust_set(set)
+        };
         let mut qp = TiltAllocator::new(vehicle, settings).unwrap();
         // A call within other bounds first, so the programs are rewritten in place.
         qp.allocate(&u).unwrap();
