@@ -140,7 +140,8 @@ pub(crate) fn upright(rotor: &Rotor) -> [f64; 2] {
 /// floor is `f_z ≥ k_f ω_min²`) it is replaced by the tangent to the inner circle at the
 /// interval's mid tilt `φ = (ε_lo + ε_hi)/2`, `(−sin φ, cos φ) · f ≥ k_f ω_lo²`: every
 /// thrust above it has `|f| ≥ k_f ω_lo²`, and among tangents it cuts the least off the
-/// wedge. On the vehicle's own symmetric interval `φ = 0` and it is the paper's floor.
+/// wedge. On the vehicle's own symmetric interval `φ = 0` and it is the paper's floor. The
+/// narrower the speed interval, the thinner `C_i` (`ω_lo = ω_hi` leaves one thrust, at `φ`).
 #[derive(Clone, Copy)]
 struct Sector {
     lo: f64,
