@@ -127,9 +127,12 @@ class HexacopterPlant:
         return eta
 
     def wrench(self, t: float, omega: Any) -> list[Real]:
-        eta = self.effectiveness(t)
-        sq = [e * w * w for e, w in zip(self.ops.lanes(eta), self.ops.lanes(omega))]
-        return list(self.ops.matvec(self.matrix, sq))
+        ops = self.ops
+        if not self.layers:  # η = 1: `e * w * w` is `w * w`, exactly
+            sq = [w * w for w in ops.lanes(omega)]
+        else:
+            sq = [e * w * w for e, w in zip(ops.lanes(self.effectiveness(t)), ops.lanes(omega))]
+        return list(ops.matvec(self.matrix, sq))
 
     def derivative(self, t: float, s: Any) -> list[Real]:
         ops = self.ops

@@ -214,7 +214,7 @@ def _lockstep(
             yaw_ref = _yaw_reference(yaw_flags, t)
             seen.append(state)
             u = np.array(controller(seen.popleft(), start, yaw_ref, step_0d), dtype=float)
-            u = np.broadcast_to(u, (4, k)).T.copy()
+            u = (u if u.shape == (4, k) else np.broadcast_to(u, (4, k))).T.copy()
             bad = alive & ~np.isfinite(u).all(axis=1)
             for j in np.flatnonzero(bad):
                 crash[j], crash_time[j] = "divergence", t

@@ -36,7 +36,8 @@ def rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
 def rotate_z(q: Any, v: Any) -> tuple[Any, Any, Any]:
     """`R(q) (0, 0, v)`: the body z axis, scaled by `v`, in world axes."""
     w, x, y, z = q[0], q[1], q[2], q[3]
-    return 2.0 * v * (w * y + x * z), 2.0 * v * (y * z - w * x), v * (1.0 - 2.0 * (x * x + y * y))
+    twice = 2.0 * v
+    return twice * (w * y + x * z), twice * (y * z - w * x), v * (1.0 - 2.0 * (x * x + y * y))
 
 
 def rotate_inverse(q: Sequence[float], v: Sequence[float]) -> Vec3:
