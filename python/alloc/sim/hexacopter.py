@@ -126,18 +126,20 @@ class HexacopterPlant:
             eta[rotor] = self.ops.where(t >= time, effectiveness, eta[rotor])
         return eta
 
-    def wrench(self, t: float, omega: Any) -> list[Real]:
+    def wrench(self, t: float, omega: Any) -> Any:
+        """`[T, L, M, N] = A diag(η) ω²` (in lockstep an array (4, k))."""
         ops = self.ops
         if not self.layers:  # η = 1: `e * w * w` is `w * w`, exactly
             sq = [w * w for w in ops.lanes(omega)]
         else:
             sq = [e * w * w for e, w in zip(ops.lanes(self.effectiveness(t)), ops.lanes(omega))]
-        return list(ops.matvec(self.matrix, sq))
+        return ops.matvec(self.matrix, sq)  # type: ignore[no-any-return]
 
     def derivative(self, t: float, s: Any) -> list[Real]:
         ops = self.ops
         omega = s[ACT : ACT + 6]
-        thrust, roll, pitch, yaw = self.wrench(t, omega)
+        wrench = self.wrench(t, omega)
+        thrust = wrench[0]
         q = s[QUAT : QUAT + 4]
         fx, fy, fz = rotate_z(q, -thrust)
         wx, wy, wz = self.wind.at(t)
@@ -145,9 +147,7 @@ class HexacopterPlant:
         speed = ops.sqrt(rx * rx + ry * ry + rz * rz)
         c = self.drag_linear + self.drag_quadratic * speed
         force = (fx - c * rx, fy - c * ry, fz - c * rz)
-        d = rigid_body_derivative(
-            s, self.mass, self.inertia, self.gravity, force, (roll, pitch, yaw)
-        )
+        d = rigid_body_derivative(s, self.mass, self.inertia, self.gravity, force, wrench[1:4], ops)
         lo, hi = self.omega_min, self.omega_max
         for w, cmd in zip(ops.lanes(omega), ops.lanes(self.command)):
             rate = (cmd - w) / self.rotor_time_constant

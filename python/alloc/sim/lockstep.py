@@ -176,8 +176,8 @@ def _lockstep(
         ops=ARRAY,
     )
     plant.layers = _failure_layers(failures)
+    # 0-d arrays for the controller's products; the plant's stay floats (constant columns).
     controller_inertia = tuple(np.array(j) for j in plant.inertia)
-    plant.inertia = controller_inertia
     plant.omega_min, plant.omega_max = np.array(hexa.omega_min), np.array(hexa.omega_max)
     yaw = [sc.yaw_gain_pair(o) for o in os_]
     gains = Gains(
