@@ -133,13 +133,12 @@ class HexacopterPlant:
             sq = [w * w for w in ops.lanes(omega)]
         else:
             sq = [e * w * w for e, w in zip(ops.lanes(self.effectiveness(t)), ops.lanes(omega))]
-        return ops.matvec(self.matrix, sq)  # type: ignore[no-any-return]
+        return ops.matvec(self.matrix, sq)
 
     def derivative(self, t: float, s: Any) -> list[Real]:
         ops = self.ops
         omega = s[ACT : ACT + 6]
-        wrench = self.wrench(t, omega)
-        thrust = wrench[0]
+        thrust, roll, pitch, yaw = self.wrench(t, omega)
         q = s[QUAT : QUAT + 4]
         fx, fy, fz = rotate_z(q, -thrust)
         wx, wy, wz = self.wind.at(t)
@@ -147,7 +146,9 @@ class HexacopterPlant:
         speed = ops.sqrt(rx * rx + ry * ry + rz * rz)
         c = self.drag_linear + self.drag_quadratic * speed
         force = (fx - c * rx, fy - c * ry, fz - c * rz)
-        d = rigid_body_derivative(s, self.mass, self.inertia, self.gravity, force, wrench[1:4], ops)
+        d = rigid_body_derivative(
+            s, self.mass, self.inertia, self.gravity, force, (roll, pitch, yaw)
+        )
         lo, hi = self.omega_min, self.omega_max
         for w, cmd in zip(ops.lanes(omega), ops.lanes(self.command)):
             rate = (cmd - w) / self.rotor_time_constant

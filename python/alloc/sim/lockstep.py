@@ -59,18 +59,18 @@ def sweep(
         raise alloc.InvalidParameterError(
             f"variants must be a list of dicts of overrides, got {variants!r}"
         )
-    jobs = []
+    jobs, prepared = [], []
     for i, v in enumerate(variants):
         if not isinstance(v, Mapping):
             raise alloc.InvalidParameterError(f"variant {i} must be a dict of overrides, got {v!r}")
         overrides = {**common, **v}
         try:
-            sc.prepare(name, allocator, overrides)
+            prepared.append(sc.prepare(name, allocator, overrides))
         except alloc.InvalidParameterError as e:
             raise alloc.InvalidParameterError(f"variant {i}: {e}") from None
         jobs.append(overrides)
     if executor is None:
-        return run_chunk(name, allocator, jobs, progress)
+        return run_chunk(name, allocator, jobs, progress, prepared)
     if not isinstance(executor, Executor):
         raise alloc.InvalidParameterError(
             f"executor must be a concurrent.futures.Executor or None, got {executor!r}"
@@ -88,9 +88,14 @@ def sweep(
 
 
 def run_chunk(
-    name: str, allocator: Any, jobs: list[dict[str, Any]], progress: bool | None
+    name: str,
+    allocator: Any,
+    jobs: list[dict[str, Any]],
+    progress: bool | None,
+    prepared: list[tuple[Any, dict[str, Any]]] | None = None,
 ) -> list[sc.SimResult]:
-    """The runs of `jobs` (override dicts), here, in lockstep groups."""
+    """The runs of `jobs` (override dicts), here, in lockstep groups (`prepared`: their
+    `scenarios.prepare`, if done already)."""
     if name in sc.TILT_SCENARIOS:
         out = []
         with bar(len(jobs), name, progress) as advance:
@@ -98,7 +103,8 @@ def run_chunk(
                 out.append(sc.run_scenario(name, allocator, **overrides))
                 advance(1)
         return out
-    prepared = [sc.prepare(name, allocator, overrides) for overrides in jobs]
+    if prepared is None:
+        prepared = [sc.prepare(name, allocator, overrides) for overrides in jobs]
     groups: dict[Any, list[int]] = {}
     for i, (_, o) in enumerate(prepared):
         key = (
@@ -176,8 +182,8 @@ def _lockstep(
         ops=ARRAY,
     )
     plant.layers = _failure_layers(failures)
-    # 0-d arrays for the controller's products; the plant's stay floats (constant columns).
     controller_inertia = tuple(np.array(j) for j in plant.inertia)
+    plant.inertia = controller_inertia
     plant.omega_min, plant.omega_max = np.array(hexa.omega_min), np.array(hexa.omega_max)
     yaw = [sc.yaw_gain_pair(o) for o in os_]
     gains = Gains(
@@ -190,7 +196,7 @@ def _lockstep(
     state = np.array(
         [HexacopterPlant(hexa, mass=m).initial_state(start) for m in masses], dtype=float
     ).T.copy()
-    yaw_flags = np.array([o["yaw_steps"] for o in os_])
+    yaw_reference = _yaw_reference(np.array([o["yaw_steps"] for o in os_]))
     dt, every = o0["dt"], o0["record_every"]
     step_0d = np.array(dt)
     steps = round(o0["duration"] / dt)
@@ -200,7 +206,9 @@ def _lockstep(
     pending = deque([omega.copy()] * ov.delay_steps(o0, "actuator_delay"))
     groups = [(label, obj, np.array(members)) for label, obj, members in allocators.values()]
     alive = np.ones(k, dtype=bool)
-    calls = np.zeros(k, dtype=np.int64)
+    everyone = True  # `alive.all()`, kept as a bool
+    calls = np.zeros(k, dtype=np.int64)  # plus `common_calls`, the steps all started
+    common_calls = 0
     saturated = np.zeros(k, dtype=np.int64)
     checked: set[int] = set()
     crash: list[Any] = [None] * k
@@ -210,16 +218,20 @@ def _lockstep(
     with np.errstate(all="ignore"), bar(steps, f"{name}: {k} variants", progress) as advance:
         for step in range(steps):
             t = step * dt
-            calls += alive
-            yaw_ref = _yaw_reference(yaw_flags, t)
+            if everyone:
+                common_calls += 1
+            else:
+                calls += alive
+            yaw_ref = yaw_reference(t)
             seen.append(state)
             u = np.array(controller(seen.popleft(), start, yaw_ref, step_0d), dtype=float)
             u = (u if u.shape == (4, k) else np.broadcast_to(u, (4, k))).T.copy()
-            bad = alive & ~np.isfinite(u).all(axis=1)
-            for j in np.flatnonzero(bad):
-                crash[j], crash_time[j] = "divergence", t
-            alive &= ~bad
-            everyone = alive.all()
+            if not np.isfinite(u).all():
+                bad = alive & ~np.isfinite(u).all(axis=1)
+                for j in np.flatnonzero(bad):
+                    crash[j], crash_time[j] = "divergence", t
+                alive &= ~bad
+                everyone = bool(alive.all())
             for label, obj, members in groups:
                 idx: Any = members if everyone else members[alive[members]]
                 if everyone and len(groups) == 1:
@@ -244,13 +256,15 @@ def _lockstep(
                 records["a"].append(achieved.copy())
                 rows += alive
                 codes = sc.crash_codes(state[0:3], state[3:6], euler, 0.0, False)
-                for j in np.flatnonzero(alive & (codes > 0)):
-                    crash[j], crash_time[j] = sc.CRASH_REASONS[codes[j]], t
-                alive &= codes == 0
-            if not alive.any():
+                if codes.any():
+                    for j in np.flatnonzero(alive & (codes > 0)):
+                        crash[j], crash_time[j] = sc.CRASH_REASONS[codes[j]], t
+                    alive &= codes == 0
+                    everyone = bool(alive.all())
+            if not everyone and not alive.any():
                 break
             new = rk4_step(plant.derivative, t, state, dt, ARRAY)
-            state = new if alive.all() else np.where(alive, new, state)
+            state = new if everyone else np.where(alive, new, state)
             advance(1)
     stacked = {key: np.array(rows) for key, rows in records.items()}
     return [
@@ -263,19 +277,19 @@ def _lockstep(
             crash[i],
             crash_time[i],
             int(saturated[i]),
-            int(calls[i]),
+            int(calls[i]) + common_calls,
         )
         for i in range(k)
     ]
 
 
-def _yaw_reference(flags: np.ndarray, t: float) -> Any:
-    """The yaw steps for the variants that fly them (a float when all or none do)."""
+def _yaw_reference(flags: np.ndarray) -> Any:
+    """The yaw steps at `t` for the variants that fly them (a float when all or none do)."""
     if flags.all():
-        return sc.yaw_steps(t)
+        return sc.yaw_steps
     if not flags.any():
-        return 0.0
-    return np.where(flags, sc.yaw_steps(t), 0.0)
+        return lambda t: 0.0
+    return lambda t: np.where(flags, sc.yaw_steps(t), 0.0)
 
 
 def _allocate(

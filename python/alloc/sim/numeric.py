@@ -8,7 +8,6 @@ many other runs share its arrays.
 
 from __future__ import annotations
 
-import functools
 import math
 import operator
 from typing import Any
@@ -86,16 +85,6 @@ class Scalar:
         return [sum(map(operator.mul, row, x)) for row in matrix]
 
     @staticmethod
-    def vector(values: tuple[float, ...]) -> tuple[float, ...]:
-        """Constant components, as `lanes` takes them (in lockstep: one column)."""
-        return values
-
-    @staticmethod
-    def rows(s: Any, indices: tuple[int, ...]) -> list[float]:
-        """The components `indices` of `s`, in that order, as `lanes` takes them."""
-        return [s[i] for i in indices]
-
-    @staticmethod
     def norm(v: Any) -> float:
         """The Euclidean norm of the components `v` (summed in order)."""
         return math.sqrt(sum([x * x for x in v]))  # 0 + x₀² is x₀²: the same order
@@ -157,21 +146,16 @@ class Array:
 
     @staticmethod
     def state(d: list[Any]) -> np.ndarray:
-        # A derivative of rows (k,) and blocks (m, k), piece by piece into one buffer:
-        # cheaper than `np.array` of the rows, then `concatenate`.
-        blocks = [x.shape[0] for x in d if x.ndim == 2]
-        if not blocks:
-            return _stacked(d)
-        out = np.empty((len(d) - len(blocks) + sum(blocks), max(x.shape[-1] for x in d)))
-        i = 0
-        for x in d:
-            if x.ndim == 2:
-                out[i : i + x.shape[0]] = x
-                i += x.shape[0]
-            else:
-                out[i] = x
-                i += 1
-        return out
+        # The plant's derivative: rows (k,), then the rotors as one block (m, k).
+        if len(d) > 1 and d[-1].ndim == 2:
+            # Row by row into one buffer: cheaper than `np.array` of the rows, then a copy.
+            n = len(d) - 1
+            out = np.empty((n + d[-1].shape[0], d[-1].shape[1]))
+            for i, row in enumerate(d[:-1]):
+                out[i] = row
+            out[n:] = d[-1]
+            return out
+        return _stacked(d)
 
     @staticmethod
     def axpy(s: Any, h: float, k: Any) -> np.ndarray:
@@ -199,14 +183,6 @@ class Array:
         return tuple(np.array(v) for v in values)
 
     @staticmethod
-    def vector(values: tuple[float, ...]) -> np.ndarray:
-        return _column(tuple(float(v) for v in values))
-
-    @staticmethod
-    def rows(s: np.ndarray, indices: tuple[int, ...]) -> np.ndarray:
-        return s.take(indices, axis=0)
-
-    @staticmethod
     def norm(v: Any) -> np.ndarray:
         # Per column, the squares summed row after row, as `Scalar.norm` does.
         p = _stacked(v) if isinstance(v, list) else v
@@ -225,14 +201,6 @@ class Array:
         # Summed over the rotors in order, like `Scalar.matvec` (a reduction over a
         # non-contiguous axis of 6 is sequential), not by BLAS.
         return np.add.reduce(matrix * _stacked(x)[None, :, :], axis=1)
-
-
-@functools.lru_cache(maxsize=256)
-def _column(values: tuple[float, ...]) -> np.ndarray:
-    """A constant column (n, 1), made once (read-only: it is shared)."""
-    a = np.array(values, dtype=float)[:, None]
-    a.flags.writeable = False
-    return a
 
 
 def _width(rows: list[Any]) -> tuple[int]:

@@ -51,41 +51,28 @@ def rigid_body_derivative(
     inertia: Vec3,
     gravity: Vec3,
     force_world: Vec3,
-    torque_body: Any,
-    ops: Any = SCALAR,
-) -> list[Any]:
-    """Newton–Euler with a diagonal inertia: the first 13 derivatives (in lockstep, rows
-    and blocks for `ops.state`)."""
-    qw, qx, qy, qz = s[QUAT : QUAT + 4]
+    torque_body: Vec3,
+) -> list[float]:
+    """Newton–Euler with a diagonal inertia: the first 13 derivatives."""
+    q = s[QUAT : QUAT + 4]
     wx, wy, wz = s[RATE], s[RATE + 1], s[RATE + 2]
     jx, jy, jz = inertia
-    # J ω̇ = τ − ω × J ω, axis by axis (one block of three in lockstep).
-    euler = [
-        (t - j_other * w_next * w_after) / j
-        for t, j_other, w_next, w_after, j in zip(
-            ops.lanes(torque_body),
-            ops.lanes(ops.vector((jz - jy, jx - jz, jy - jx))),
-            ops.lanes(ops.rows(s, _NEXT)),
-            ops.lanes(ops.rows(s, _AFTER)),
-            ops.lanes(ops.vector(inertia)),
-        )
-    ]
+    qw, qx, qy, qz = q
     return [
-        *s[VEL : VEL + 3],
+        s[VEL],
+        s[VEL + 1],
+        s[VEL + 2],
         force_world[0] / mass + gravity[0],
         force_world[1] / mass + gravity[1],
         force_world[2] / mass + gravity[2],
-        -0.5 * (qx * wx + qy * wy + qz * wz),  # = 0.5 (−qx wx − qy wy − qz wz), exactly
+        0.5 * (-qx * wx - qy * wy - qz * wz),
         0.5 * (qw * wx + qy * wz - qz * wy),
         0.5 * (qw * wy - qx * wz + qz * wx),
         0.5 * (qw * wz + qx * wy - qy * wx),
-        *euler,
+        (torque_body[0] - (jz - jy) * wy * wz) / jx,
+        (torque_body[1] - (jx - jz) * wz * wx) / jy,
+        (torque_body[2] - (jy - jx) * wx * wy) / jz,
     ]
-
-
-#: The rates after and after next each axis (y z x, z x y), for ω × J ω.
-_NEXT = (RATE + 1, RATE + 2, RATE)
-_AFTER = (RATE + 2, RATE, RATE + 1)
 
 
 def rk4_step(f: Derivative, t: float, s: Any, dt: float, ops: Any = SCALAR) -> Any:
