@@ -284,7 +284,8 @@ def _lockstep(
 
 
 def _yaw_reference(flags: np.ndarray) -> Any:
-    """The yaw steps at `t` for the variants that fly them (a float when all or none do)."""
+    """The yaw reference as a function of `t`: the yaw steps for the variants that fly
+    them (a float when all or none do)."""
     if flags.all():
         return sc.yaw_steps
     if not flags.any():
