@@ -84,6 +84,17 @@ class Scalar:
     def matvec(matrix: list[list[float]], x: list[float]) -> list[float]:
         return [sum(map(operator.mul, row, x)) for row in matrix]
 
+    @staticmethod
+    def norm(v: Any) -> float:
+        """The Euclidean norm of the components `v` (summed in order)."""
+        return math.sqrt(sum([x * x for x in v]))  # 0 + x₀² is x₀²: the same order
+
+    @staticmethod
+    def divide_rows(s: list[float], start: int, stop: int, d: float) -> None:
+        """`s[start:stop] /= d`, in place."""
+        for i in range(start, stop):
+            s[i] = s[i] / d
+
 
 def _on_floats(scalar: Any, array: Any) -> Any:
     """`array`, but `scalar` on plain floats, so that a value shared by every variant is
@@ -170,6 +181,20 @@ class Array:
     def constants(values: tuple[float, ...]) -> tuple[Any, ...]:
         # 0-d arrays: NumPy combines an array with one faster than with a Python float.
         return tuple(np.array(v) for v in values)
+
+    @staticmethod
+    def norm(v: Any) -> np.ndarray:
+        # Per column, the squares summed row after row, as `Scalar.norm` does.
+        p = _stacked(v) if isinstance(v, list) else v
+        p = p * p
+        total = p[0]
+        for x in p[1:]:
+            total = total + x
+        return np.sqrt(total)
+
+    @staticmethod
+    def divide_rows(s: np.ndarray, start: int, stop: int, d: np.ndarray) -> None:
+        s[start:stop] /= d
 
     @staticmethod
     def matvec(matrix: np.ndarray, x: Any) -> np.ndarray:

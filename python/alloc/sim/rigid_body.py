@@ -36,7 +36,8 @@ def rotate(q: Sequence[float], v: Sequence[float]) -> Vec3:
 def rotate_z(q: Any, v: Any) -> tuple[Any, Any, Any]:
     """`R(q) (0, 0, v)`: the body z axis, scaled by `v`, in world axes."""
     w, x, y, z = q[0], q[1], q[2], q[3]
-    return 2.0 * v * (w * y + x * z), 2.0 * v * (y * z - w * x), v * (1.0 - 2.0 * (x * x + y * y))
+    twice = 2.0 * v
+    return twice * (w * y + x * z), twice * (y * z - w * x), v * (1.0 - 2.0 * (x * x + y * y))
 
 
 def rotate_inverse(q: Sequence[float], v: Sequence[float]) -> Vec3:
@@ -82,10 +83,7 @@ def rk4_step(f: Derivative, t: float, s: Any, dt: float, ops: Any = SCALAR) -> A
     k4 = f(t + dt, ops.axpy(s, dt, k3))
     # s + dt/6 (k1 + 2 k2 + 2 k3 + k4), summed left to right.
     out = ops.axpy(s, dt / 6, ops.axpy(ops.axpy(ops.axpy(k1, 2.0, k2), 2.0, k3), 1.0, k4))
-    q = out[QUAT : QUAT + 4]
-    norm = ops.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-    for i in range(QUAT, QUAT + 4):
-        out[i] = out[i] / norm
+    ops.divide_rows(out, QUAT, QUAT + 4, ops.norm(out[QUAT : QUAT + 4]))
     return out
 
 
