@@ -83,3 +83,11 @@ def test_simulator_flies_it_by_name():
     assert r.allocator == "clamped-cca" and not r.metrics["crashed"]
     w = r.rotor_speed
     assert (w >= HEXA.omega_min * (1 - 1e-9)).all() and (w <= HEXA.omega_max * (1 + 1e-9)).all()
+
+
+def test_default_yaw_reserve_is_wcas():
+    """Both default to the paper's reserve: the ablation differs from WCA only in its laws."""
+    reserve = HEXA.paper_yaw_reserve
+    assert alloc.ClampedCCA(HEXA).yaw_reserve == alloc.WCA(HEXA).yaw_reserve == reserve
+    r = alloc.ClampedCCA(HEXA).allocate([30.0, 0.0, 0.0, 0.01])
+    assert not r.yaw_limited and r.achieved[3] == pytest.approx(0.01, rel=1e-12)

@@ -251,7 +251,7 @@ class ClampedCCA:
     """CCA behind WCA's thrust clamp and yaw limit: the ablation of WCA's weight laws."""
 
     def __new__(
-        cls, vehicle: Hexacopter | Multirotor, yaw_reserve: float | None = 0.0
+        cls, vehicle: Hexacopter | Multirotor, yaw_reserve: float | None = None
     ) -> ClampedCCA:
         """`vehicle`: a Hexacopter, or a Multirotor made by `Multirotor.from_hexacopter`."""
     @property

@@ -531,8 +531,8 @@ pseudo_inverse_methods!(PyCca, "CCA", {
 /// ClampedCCA, the ablation of WCA's weight laws: WCA's thrust clamp to [T̄_min, T̄_max] and
 /// yaw limit |N| ≤ yaw_reserve (Section VI), then CCA's Ω = A⁺ v clipped to the rotor limits.
 /// Inside the CCA hexagon it equals WCA (whose weights are 1/3 there); beyond it, what
-/// differs from WCA is what the weight laws contribute. vehicle and yaw_reserve are validated
-/// as for WCA.
+/// differs from WCA is what the weight laws contribute. vehicle and yaw_reserve are as for
+/// WCA, with the same default (None: vehicle.paper_yaw_reserve; 0.0 discards every N).
 /// Immutable and thread-safe. Picklable.
 ///
 /// >>> c = ClampedCCA(Hexacopter.ducard_hua_2023(), yaw_reserve=0.05)
@@ -551,11 +551,13 @@ impl PyClampedCca {
 pseudo_inverse_methods!(PyClampedCca, "ClampedCCA", {
     #[new]
     #[pyo3(signature = (vehicle, yaw_reserve = None),
-           text_signature = "(vehicle, yaw_reserve=0.0)")]
+           text_signature = "(vehicle, yaw_reserve=None)")]
     fn new(vehicle: &Bound<'_, PyAny>, yaw_reserve: Option<&Bound<'_, PyAny>>) -> Result<Self> {
         let hexa = hexacopter_arg(vehicle, "vehicle")?;
-        let yaw_reserve = real_or(yaw_reserve, "yaw_reserve", 0.0)?;
-        Ok(Self(ClampedCca::new(hexa, yaw_reserve)?))
+        let (yaw_reserve, default) = yaw_reserve_arg(yaw_reserve, &hexa)?;
+        ClampedCca::new(hexa, yaw_reserve)
+            .map(Self)
+            .map_err(|e| explain_default(e, default))
     }
     /// N_max, N·m: the largest |N| requested of the pseudo-inverse.
     #[getter]
