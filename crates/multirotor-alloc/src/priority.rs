@@ -37,6 +37,8 @@ pub struct PriorityMixer {
     inputs: [[f64; 4]; 4],
     offset: [f64; 4],
     span: Column,
+    /// The magnitude every non-zero yaw factor shares exactly (symmetric frames), else 0.
+    yaw_common: f64,
 }
 
 fn unit(name: &'static str, value: f64) -> Result<f64, MultirotorError> {
@@ -70,6 +72,7 @@ impl PriorityMixer {
             inputs: [[0.0; 4]; 4],
             offset: [0.0; 4],
             span,
+            yaw_common: 0.0,
         };
         mixer.fit(vehicle);
         Ok(mixer)
@@ -110,6 +113,14 @@ impl PriorityMixer {
         for (row, gains) in self.inputs.iter_mut().zip(&inverse) {
             *row = *gains;
         }
+        let [_, _, _, yaw_factors] = &factors;
+        let mut yaw = yaw_factors
+            .iter()
+            .take(n)
+            .filter(|y| **y != 0.0)
+            .map(|y| y.abs());
+        let first = yaw.next().unwrap_or(0.0);
+        self.yaw_common = if yaw.all(|m| m == first) { first } else { 0.0 };
         self.factors = factors;
         self.offset = veh.wrench(veh.lower());
     }
@@ -142,20 +153,31 @@ impl PriorityMixer {
         let avg_max = self.throttle_avg_max.max(throttle).min(throttle_max);
         let mut best_rpy = avg_max.min(0.5);
 
-        // Roll and pitch, and the yaw that fits around them at the best throttle.
+        // Roll and pitch, and the yaw that fits around them at the best throttle: the least
+        // room / |y| over the rotors with a yaw factor y. With one |y| for all of them
+        // (rounding is monotone) that is the least room divided once: the same value.
         let mut out = [0.0; MAX_ROTORS];
         let mut yaw_allowed = 1.0f64;
+        let mut least_room = f64::INFINITY;
         for (((o, &r), &p), &y) in out.iter_mut().zip(rf).zip(pf).zip(yf).take(n) {
             *o = roll * r + pitch * p;
-            if y != 0.0 {
-                let at_best = best_rpy + *o;
-                let room = if yaw * y > 0.0 {
-                    1.0 - at_best
-                } else {
-                    at_best
-                };
+            let at_best = best_rpy + *o;
+            let room = if yaw * y > 0.0 {
+                1.0 - at_best
+            } else {
+                at_best
+            };
+            if y == 0.0 {
+                continue;
+            }
+            if self.yaw_common > 0.0 {
+                least_room = least_room.min(room.max(0.0));
+            } else {
                 yaw_allowed = yaw_allowed.min(room.max(0.0) / y.abs());
             }
+        }
+        if self.yaw_common > 0.0 {
+            yaw_allowed = yaw_allowed.min(least_room / self.yaw_common);
         }
         yaw_allowed = yaw_allowed.max(self.yaw_headroom);
         yaw = yaw.max(-yaw_allowed).min(yaw_allowed);
@@ -249,5 +271,30 @@ impl Method for PriorityMixer {
             Setting::Real(self.yaw_headroom),
             Setting::Real(self.throttle_avg_max),
         ]
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::indexing_slicing, clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::Frame;
+
+    proptest::proptest! {
+        /// One division by the shared |yaw factor| gives the outputs of one division per
+        /// rotor (ArduPilot's loop, `yaw_common = 0`) bit for bit.
+        #[test]
+        fn one_yaw_division_is_ardupilots_bit_for_bit(
+            frame in 0usize..6,
+            inputs in proptest::array::uniform4(-1.5f64..1.5),
+        ) {
+            let frames = [Frame::QuadX, Frame::QuadPlus, Frame::HexX, Frame::HexPlus, Frame::OctoX, Frame::CoaxialX8];
+            let veh = Multirotor::preset(frames[frame], 0.25, 1e-5, 2e-7, 100.0, 900.0).unwrap();
+            let fast = PriorityMixer::new(&veh, 0.2, 0.5).unwrap();
+            proptest::prop_assert!(fast.yaw_common > 0.0);
+            let plain = PriorityMixer { yaw_common: 0.0, ..fast.clone() };
+            let (got, want) = (fast.mix(&inputs), plain.mix(&inputs));
+            proptest::prop_assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+        }
     }
 }

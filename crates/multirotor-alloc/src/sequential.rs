@@ -17,6 +17,11 @@
 //! with PX4's scales `s` of the pseudo-inverse of `B` (multicopter configuration:
 //! `normalize_rpy` on). The scales are computed once for the vehicle as built and kept when
 //! a fault changes `A` (PX4 keeps them on a motor failure); the mix is recomputed.
+//!
+//! **Speed.** Per mix column the gain search's divisions are prepared once (`Divisor`):
+//! on symmetric frames every used entry has one magnitude, and the search divides twice
+//! instead of once per saturated rotor, with the same results bit for bit (tested against
+//! PX4's loop).
 
 use crate::allocate::Law;
 use crate::error::MultirotorError;
@@ -93,6 +98,42 @@ pub struct SequentialDesaturation {
     span: Column,
     /// `1/span` (0 where the span is 0: that rotor is fixed at its bound).
     inv_span: Column,
+    /// How the gain search divides by each mix column.
+    divisors: [Divisor; 4],
+}
+
+/// How `computeDesaturationGain` divides by one mix column, found once per mix: the same
+/// quotients `(limit − a)/d`, with fewer divisions and no branch per rotor.
+#[derive(Debug, Clone, Copy)]
+struct Divisor {
+    /// Per rotor: the entry where PX4 uses it (`|d| ≥ FLT_EPSILON`), else 1 (its numerator
+    /// is then 0).
+    safe: Column,
+    /// Per rotor: the sign (±1) of a used entry, 0 for an unused one.
+    sign: Column,
+    /// The magnitude every used entry shares exactly (symmetric frames), else 0.
+    common: f64,
+}
+
+impl Divisor {
+    fn of(column: &Column, n: usize) -> Self {
+        let used = |d: f64| d.abs() >= FLT_EPSILON;
+        let mut magnitudes = column.iter().take(n).filter(|d| used(**d)).map(|d| d.abs());
+        let first = magnitudes.next().unwrap_or(0.0);
+        Self {
+            safe: column.map(|d| if used(d) { d } else { 1.0 }),
+            sign: column.map(|d| if used(d) { d.signum() } else { 0.0 }),
+            common: if magnitudes.all(|m| m == first) {
+                first
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+fn divisors(mix: &[Column; 4], n: usize) -> [Divisor; 4] {
+    mix.each_ref().map(|c| Divisor::of(c, n))
 }
 
 /// `B = A D` of a vehicle.
@@ -166,12 +207,14 @@ impl SequentialDesaturation {
         });
         let raw = raw_mix(vehicle, &span);
         let scale = px4_scale(&raw, vehicle.n());
+        let mix = normalised(raw, &scale);
         Self {
             nominal: *vehicle,
             vehicle: *vehicle,
             airmode,
             scale,
-            mix: normalised(raw, &scale),
+            divisors: divisors(&mix, vehicle.n()),
+            mix,
             offset: vehicle.wrench(vehicle.lower()),
             inv_span: span.map(|d| if d > 0.0 { 1.0 / d } else { 0.0 }),
             span,
@@ -210,25 +253,46 @@ struct Px4<'a> {
     min: Column,
     max: Column,
     mix: &'a [Column; 4],
+    divisors: &'a [Divisor; 4],
 }
 
 impl Px4<'_> {
-    /// `computeDesaturationGain`.
-    fn gain(&self, vector: &Column, max: &Column) -> f64 {
+    /// `computeDesaturationGain`: `k_min + k_max` of `k = (limit − a)/d` over the rotors
+    /// outside `[min, max]` (`limit` the bound crossed) and with `|d| ≥ FLT_EPSILON`, both
+    /// starting at 0. The other rotors (and the padding past `n`) give a numerator of 0
+    /// instead of being skipped: 0 changes neither extreme, and no rotor branches. When every
+    /// used `|d|` is one `c`, `k = s (limit − a)/c`
+    /// (`s` the sign of `d`, exact) and rounding is monotone, so the extremes are those of
+    /// `s (limit − a)` divided once by `c`: the same values as PX4's loop.
+    fn gain(&self, axis: usize, max: &Column) -> f64 {
+        let Some(div) = self.divisors.get(axis) else {
+            return 0.0;
+        };
+        let rows = self.a.iter().zip(self.min.iter().zip(max));
+        let mut numerators = [0.0; MAX_ROTORS];
+        let mut outside_any = false;
+        let lanes = rows.zip(div.sign.iter().zip(&mut numerators)).take(self.n);
+        for ((&a, (&lo, &hi)), (&s, x)) in lanes {
+            // `&`, `|`: no short-circuit, so selects rather than branches.
+            let below = a < lo;
+            let outside = (s != 0.0) & (below | (a > hi));
+            let limit = if below { lo } else { hi };
+            *x = if outside { limit - a } else { 0.0 };
+            outside_any |= outside;
+        }
+        if !outside_any {
+            return 0.0;
+        }
         let (mut k_min, mut k_max) = (0.0f64, 0.0f64);
-        let rows = vector.iter().zip(&self.a).zip(self.min.iter().zip(max));
-        for ((&d, &a), (&lo, &hi)) in rows.take(self.n) {
-            if d.abs() < FLT_EPSILON {
-                continue;
+        if div.common > 0.0 {
+            for (x, &s) in numerators.iter().zip(&div.sign).take(self.n) {
+                k_min = k_min.min(s * x);
+                k_max = k_max.max(s * x);
             }
-            let limit = if a < lo {
-                lo
-            } else if a > hi {
-                hi
-            } else {
-                continue;
-            };
-            let k = (limit - a) / d;
+            return k_min / div.common + k_max / div.common;
+        }
+        for (x, &d) in numerators.iter().zip(&div.safe).take(self.n) {
+            let k = x / d;
             k_min = k_min.min(k);
             k_max = k_max.max(k);
         }
@@ -249,13 +313,13 @@ impl Px4<'_> {
         let Some(vector) = mix.get(axis) else {
             return;
         };
-        let gain = self.gain(vector, max);
+        let gain = self.gain(axis, max);
         // Nothing saturated (gain 0): both steps would add 0, so skip them.
         if gain == 0.0 || (increase_only && gain < 0.0) {
             return;
         }
         self.add(gain, vector);
-        let gain = 0.5 * self.gain(vector, max);
+        let gain = 0.5 * self.gain(axis, max);
         self.add(gain, vector);
     }
 
@@ -290,6 +354,7 @@ impl Law for SequentialDesaturation {
     fn refit(&mut self, vehicle: Multirotor) -> Result<(), MultirotorError> {
         // PX4 on a motor failure: new pseudo-inverse, same normalisation scale.
         self.mix = normalised(raw_mix(&vehicle, &self.span), &self.scale);
+        self.divisors = divisors(&self.mix, vehicle.n());
         self.offset = vehicle.wrench(vehicle.lower());
         self.vehicle = vehicle;
         Ok(())
@@ -309,6 +374,7 @@ impl Law for SequentialDesaturation {
             min: [0.0; MAX_ROTORS],
             max: [0.0; MAX_ROTORS],
             mix: &self.mix,
+            divisors: &self.divisors,
         };
         let limits = lower.iter().zip(upper).zip(base).zip(&self.inv_span);
         for ((((&lo, &hi), &b), &inv), (min, max)) in
@@ -373,5 +439,68 @@ impl Method for SequentialDesaturation {
     }
     fn settings(&self) -> Vec<Setting> {
         vec![Setting::Name(self.airmode.name())]
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::indexing_slicing, clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    /// PX4's `computeDesaturationGain` as written there: one division per saturated rotor.
+    fn px4_gain(vector: &Column, a: &Column, min: &Column, max: &Column, n: usize) -> f64 {
+        let (mut k_min, mut k_max) = (0.0f64, 0.0f64);
+        for j in 0..n {
+            if vector[j].abs() < FLT_EPSILON {
+                continue;
+            }
+            let limit = if a[j] < min[j] {
+                min[j]
+            } else if a[j] > max[j] {
+                max[j]
+            } else {
+                continue;
+            };
+            let k = (limit - a[j]) / vector[j];
+            k_min = k_min.min(k);
+            k_max = k_max.max(k);
+        }
+        k_min + k_max
+    }
+
+    proptest::proptest! {
+        /// Both ways of dividing give PX4's gain bit for bit: a column of one magnitude
+        /// (signs, unused entries and padding included) and a general one.
+        #[test]
+        fn the_gain_is_px4s_bit_for_bit(
+            n in 4usize..=MAX_ROTORS,
+            c in 1e-3f64..10.0,
+            pattern in proptest::collection::vec(0u8..4, MAX_ROTORS),
+            spread in proptest::collection::vec(0.5f64..2.0, MAX_ROTORS),
+            a in proptest::collection::vec(-3.0f64..3.0, MAX_ROTORS),
+            lo in proptest::collection::vec(-1.0f64..0.5, MAX_ROTORS),
+            width in proptest::collection::vec(0.0f64..1.5, MAX_ROTORS),
+        ) {
+            // Entry per rotor: +c, −c, 0 or below FLT_EPSILON; zero past n.
+            let common: Column = core::array::from_fn(|j| match (j < n, pattern[j]) {
+                (false, _) => 0.0,
+                (_, 0) => c,
+                (_, 1) => -c,
+                (_, 2) => 0.0,
+                _ => 1e-9,
+            });
+            let general: Column = core::array::from_fn(|j| common[j] * spread[j]);
+            let state: Column = core::array::from_fn(|j| if j < n { a[j] } else { 0.0 });
+            let min: Column = core::array::from_fn(|j| if j < n { lo[j] } else { 0.0 });
+            let max: Column = core::array::from_fn(|j| if j < n { lo[j] + width[j] } else { 0.0 });
+            for column in [common, general] {
+                let mix = [column; 4];
+                let divisors = divisors(&mix, n);
+                let px4 = Px4 { n, a: state, min, max, mix: &mix, divisors: &divisors };
+                let want = px4_gain(&column, &state, &min, &max, n);
+                proptest::prop_assert_eq!(px4.gain(0, &max).to_bits(), want.to_bits());
+            }
+            proptest::prop_assert!(divisors(&[common; 4], n)[0].common == c || pattern[..n].iter().all(|&p| p >= 2));
+        }
     }
 }
