@@ -259,11 +259,10 @@ struct Px4<'a> {
 impl Px4<'_> {
     /// `computeDesaturationGain`: `k_min + k_max` of `k = (limit − a)/d` over the rotors
     /// outside `[min, max]` (`limit` the bound crossed) and with `|d| ≥ FLT_EPSILON`, both
-    /// starting at 0. The other rotors (and the padding past `n`) give a numerator of 0
-    /// instead of being skipped: 0 changes neither extreme, and no rotor branches. When every
-    /// used `|d|` is one `c`, `k = s (limit − a)/c`
-    /// (`s` the sign of `d`, exact) and rounding is monotone, so the extremes are those of
-    /// `s (limit − a)` divided once by `c`: the same values as PX4's loop.
+    /// starting at 0. The other rotors give a numerator of 0 instead of being skipped: 0
+    /// changes neither extreme, and no rotor branches. When every used `|d|` is one `c`,
+    /// `k = s (limit − a)/c` (`s` the sign of `d`, exact) and rounding is monotone, so the
+    /// extremes are those of `s (limit − a)` divided once by `c`: the same values as PX4's.
     fn gain(&self, axis: usize, max: &Column) -> f64 {
         let Some(div) = self.divisors.get(axis) else {
             return 0.0;
