@@ -720,12 +720,7 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
         rows=1024 if quick else 8192, repeat=1 if quick else 5
     )
     print("general multirotor methods, single calls and batches …")
-    results["multirotor_single"] = bench_multirotor.single(
-        k=200 if quick else 2000, repeat=1 if quick else 3
-    )
-    results["multirotor_batch"] = bench_multirotor.batch(
-        (1_000, 10_000) if quick else (10_000, 1_000_000)
-    )
+    results.update(bench_multirotor.measure(quick))
     (folder / "bench.json").write_text(json.dumps(results, indent=2))
     table = render(results)
     (folder / "bench.md").write_text(table + "\n")

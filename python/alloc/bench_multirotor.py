@@ -9,11 +9,9 @@ would write (`pinv @ v`, then clip to the bounds), both timed in the same run.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from functools import partial
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -96,8 +94,11 @@ def single(k: int = 2000, repeat: int = 3) -> list[dict[str, Any]]:
     return out
 
 
-def batch(sizes: tuple[int, ...] = (10_000, 1_000_000)) -> list[dict[str, Any]]:
-    """Per vehicle and size: best wall time of `allocate_batch` (fresh result each time)."""
+def batch(
+    sizes: tuple[int, ...] = (10_000, 1_000_000), prioritized_max_rows: int = PRIORITIZED_MAX_ROWS
+) -> list[dict[str, Any]]:
+    """Per vehicle and size: best wall time of `allocate_batch` (fresh result each time);
+    Prioritized only up to `prioritized_max_rows` rows."""
     out = []
     for name, veh, _ in vehicles():
         _, many = _numpy_baseline(veh)
@@ -109,7 +110,7 @@ def batch(sizes: tuple[int, ...] = (10_000, 1_000_000)) -> list[dict[str, Any]]:
                 ("NumPy pinv @ v, clip (baseline)", partial(many, v), repeat)
             ]
             for label, a in methods:
-                if label == "Prioritized" and k > PRIORITIZED_MAX_ROWS:
+                if label == "Prioritized" and k > prioritized_max_rows:
                     continue
                 slow = label in ("WLS", "Prioritized")
                 rows.append((label, partial(a.allocate_batch, v), 1 if slow else repeat))
@@ -154,23 +155,22 @@ def render(results: dict[str, Any]) -> list[str]:
         f"{r['ratio_pinv']:.2f} | {r['ratio_numpy']:.2f} |"
         for r in results["multirotor_batch"]
     ]
+    batches = results["multirotor_batch"]
+    largest = max((r["rows"] for r in batches if r["method"] == "Prioritized"), default=0)
     lines += [
         "",
-        f"Prioritized is timed in batches of at most {PRIORITIZED_MAX_ROWS:,} rows.",
+        f"Prioritized is timed in batches of at most {largest:,} rows.",
     ]
     return lines
 
 
-def run(out: str, quick: bool = False) -> dict[str, Any]:
-    """This part of the bench alone: `bench-multirotor.json` and `.md` in `out`."""
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    results = {
+def measure(quick: bool) -> dict[str, Any]:
+    """Both tables of this part of `python -m alloc bench` (`quick`: small sizes, and
+    Prioritized in batches of 1000 rows at most; numbers not meaningful)."""
+    return {
         "multirotor_single": single(k=200 if quick else 2000, repeat=1 if quick else 3),
-        "multirotor_batch": batch((1_000, 10_000) if quick else (10_000, 1_000_000)),
+        "multirotor_batch": batch(
+            (1_000, 10_000) if quick else (10_000, 1_000_000),
+            prioritized_max_rows=1_000 if quick else PRIORITIZED_MAX_ROWS,
+        ),
     }
-    (folder / "bench-multirotor.json").write_text(json.dumps(results, indent=2))
-    table = "\n".join(render(results))
-    (folder / "bench-multirotor.md").write_text(table + "\n")
-    print(table)
-    return results

@@ -16,7 +16,8 @@ use crate::hexa::PyHexacopter;
 /// shape (n,); squared_speeds: whether u is squared rotor speed (then results carry
 /// omega = √u and lower must be ≥ 0). Every entry finite, lower ≤ upper; otherwise
 /// InvalidParameterError names the entry. Immutable, picklable. One made by from_hexacopter
-/// remembers its Hexacopter (`hexacopter`), so WCA and CCA take it too.
+/// remembers its Hexacopter (`hexacopter`), so WCA and CCA take it too; `==` compares that
+/// too (the same A and bounds given by hand make a vehicle that is not equal to it).
 ///
 /// >>> quad = Multirotor.quad_x(arm=0.25, kf=1e-5, km=2e-7, omega_min=100.0, omega_max=900.0)
 /// >>> quad.n, quad.lost_axes()
