@@ -116,6 +116,7 @@ def test_numpy_scalars_are_real_parameters():
         ({"time_limit": -1.0}, "time_limit"),
         ({"shortcut": 1}, "shortcut"),
         ({"refinement": "yes"}, "refinement"),
+        ({"active_set": "yes"}, "active_set"),
     ],
 )
 @pytest.mark.parametrize("cls", [alloc.TiltAllocator, alloc.TiltRelaxed])

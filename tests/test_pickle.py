@@ -43,6 +43,7 @@ ALLOCATORS = [
         time_limit=1.0,
         shortcut=False,
         refinement=True,
+        active_set=False,
     ),
     lambda: alloc.TiltRelaxed(VEH, wrench_weights=[1, 1, 1, 5, 5, 5]),
     lambda: alloc.TiltPseudoInverse(VEH),

@@ -414,7 +414,11 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
     stream = list(control_stream(vehicle, steps))
     out = []
     for label, make in (
-        ("alloc.TiltAllocator cone", lambda: alloc.TiltAllocator(vehicle)),
+        ("alloc.TiltAllocator cone (cuts)", lambda: alloc.TiltAllocator(vehicle)),
+        (
+            "alloc.TiltAllocator cone, Clarabel only",
+            lambda: alloc.TiltAllocator(vehicle, active_set=False),
+        ),
         (
             "alloc.TiltAllocator polytope (8)",
             lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=8),
@@ -427,24 +431,8 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
         row = {"method": label, **_percentiles(t)}
         row["saturated_share"] = statuses.count("saturated") / len(statuses)
         out.append(row)
-    try:
-        import clarabel
-
-        p_mat, q, a_mat, b_vec, n = exact_program(vehicle)
-        cones = [clarabel.ZeroConeT(6), clarabel.NonnegativeConeT(3 * n)] + [
-            clarabel.SecondOrderConeT(3)
-        ] * n
-        settings = clarabel.DefaultSettings()
-        settings.verbose = False
-        settings.presolve_enable = False
-        solver = clarabel.DefaultSolver(p_mat, q, a_mat, b_vec, cones, settings)
-        b = b_vec.copy()
-
-        def clarabel_cone(u: np.ndarray) -> Any:
-            b[:6] = u
-            solver.update(b=b)
-            return solver.solve()
-
+    clarabel_cone = _clarabel_cone(vehicle)
+    if clarabel_cone is not None:
         polytope = _polytope_peers(vehicle, 8)[0][1]
         for label, f in (
             ("Clarabel-Python, cone program", clarabel_cone),
@@ -452,8 +440,64 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
         ):
             t = _per_call(f, stream[: steps // 4], 1)[warmup:] / 1e3
             out.append({"method": label, **_percentiles(t)})
+    return out
+
+
+def _clarabel_cone(vehicle: alloc.TiltRotorVehicle) -> Callable[[Any], Any] | None:
+    """Clarabel's Python bindings on Problem 2 with the cone, built once, `b` updated per
+    wrench; None without clarabel."""
+    try:
+        import clarabel
     except ImportError:
-        pass
+        return None
+    p_mat, q, a_mat, b_vec, n = exact_program(vehicle)
+    cones = [clarabel.ZeroConeT(6), clarabel.NonnegativeConeT(3 * n)] + [
+        clarabel.SecondOrderConeT(3)
+    ] * n
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.presolve_enable = False
+    solver = clarabel.DefaultSolver(p_mat, q, a_mat, b_vec, cones, settings)
+    b = b_vec.copy()
+
+    def clarabel_solve(u: np.ndarray) -> Any:
+        b[:6] = u
+        solver.update(b=b)
+        return solver.solve()
+
+    return clarabel_solve
+
+
+def tilt_cone_program(samples: int = 1000) -> list[dict[str, Any]]:
+    """The cone's program path (`shortcut=False`): tangent cuts on the active set against
+    Clarabel alone (`active_set=False`) and Clarabel-Python's one solve of Problem 2, for
+    producible wrenches and for the same ×3 (mostly beyond reach)."""
+    vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
+    producible = list(producible_wrenches(vehicle, samples, seed=1))
+    saturating = [3.0 * u for u in producible]
+    rows: list[tuple[str, Callable[[Any], Any]]] = []
+    clarabel_cone = _clarabel_cone(vehicle)
+    if clarabel_cone is not None:
+        rows.append(("Clarabel-Python, cone program (baseline)", clarabel_cone))
+    cuts = alloc.TiltAllocator(vehicle, shortcut=False)
+    alone = alloc.TiltAllocator(vehicle, shortcut=False, active_set=False)
+    rows += [
+        ("alloc.TiltAllocator cone, shortcut off (cuts)", cuts.allocate),
+        ("alloc.TiltAllocator cone, shortcut off, Clarabel only", alone.allocate),
+    ]
+    out = []
+    for name, f in rows:
+        entry: dict[str, Any] = {"method": name}
+        for kind, inputs in (("producible", producible), ("saturating", saturating)):
+            f(inputs[0])
+            t = _per_call(f, inputs, 3) / 1e3
+            entry[f"{kind}_median_us"] = float(np.median(t))
+            entry[f"{kind}_p99_us"] = float(np.percentile(t, 99))
+        out.append(entry)
+    base = out[0]
+    for entry in out:
+        for kind in ("producible", "saturating"):
+            entry[f"{kind}_ratio"] = entry[f"{kind}_median_us"] / base[f"{kind}_median_us"]
     return out
 
 
@@ -598,6 +642,20 @@ def render(results: dict[str, Any]) -> str:
         f"{r['saturating_median_us']:.1f} | {r['saturating_ratio']:.2f} |"
         for r in results["tilt_program_peers"]
     ]
+    if "tilt_cone_program" in results:
+        lines += [
+            "",
+            "## Vectoring rotors, n = 6, cone program only (`shortcut=False`), from Python",
+            "",
+            "| method | producible µs (p99) | × baseline | saturating (×3) µs (p99) | × baseline |",
+            "|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['method']} | {r['producible_median_us']:.1f} ({r['producible_p99_us']:.0f}) | "
+            f"{r['producible_ratio']:.2f} | {r['saturating_median_us']:.1f} "
+            f"({r['saturating_p99_us']:.0f}) | {r['saturating_ratio']:.2f} |"
+            for r in results["tilt_cone_program"]
+        ]
     lines += [
         "",
         "## Vectoring rotors, n = 6, control-loop stream (smooth, around hover), per call",
@@ -710,6 +768,8 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
     )
     print("vectoring rotors, polytope program against DAQP, OSQP, Clarabel-Python …")
     results["tilt_program_peers"] = tilt_program_peers(samples=50 if quick else 1000)
+    print("vectoring rotors, cone program: cuts against Clarabel …")
+    results["tilt_cone_program"] = tilt_cone_program(samples=50 if quick else 1000)
     print("vectoring rotors, control-loop stream …")
     results["tilt_stream"] = tilt_stream(steps=2000 if quick else 20_000)
     print("vectoring rotors, batches split over threads …")

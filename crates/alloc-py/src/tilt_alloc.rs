@@ -727,6 +727,7 @@ struct SettingsArgs<'a, 'py> {
     time_limit: Option<&'a Bound<'py, PyAny>>,
     shortcut: Option<&'a Bound<'py, PyAny>>,
     refinement: Option<&'a Bound<'py, PyAny>>,
+    active_set: Option<&'a Bound<'py, PyAny>>,
 }
 
 /// Largest number of polygon facets accepted.
@@ -791,7 +792,8 @@ impl SettingsArgs<'_, '_> {
             shortcut: given(self.shortcut).map_or(Ok(d.shortcut), |s| flag(s, "shortcut"))?,
             refinement: given(self.refinement)
                 .map_or(Ok(d.refinement), |s| flag(s, "refinement"))?,
-            active_set: d.active_set,
+            active_set: given(self.active_set)
+                .map_or(Ok(d.active_set), |s| flag(s, "active_set"))?,
         })
     }
 }
@@ -816,7 +818,7 @@ fn settings_repr(name: &str, n: usize, s: &TiltSettings) -> String {
     format!(
         "{name}(TiltRotorVehicle(n={n}), thrust_set={:?}{facets}, rotor_weights={rotor_weights}, \
          smoothing={:?}, wrench_weights={:?}, regularization={:?}, max_iter={}, tolerance={:?}, \
-         time_limit={time_limit}, shortcut={}, refinement={})",
+         time_limit={time_limit}, shortcut={}, refinement={}, active_set={})",
         s.thrust_set.name(),
         s.smoothing,
         s.wrench_weights,
@@ -824,7 +826,8 @@ fn settings_repr(name: &str, n: usize, s: &TiltSettings) -> String {
         s.max_iter,
         s.tolerance,
         py_bool(s.shortcut),
-        py_bool(s.refinement)
+        py_bool(s.refinement),
+        py_bool(s.active_set)
     )
 }
 
@@ -848,6 +851,7 @@ fn settings_kwargs<'py>(py: Python<'py>, s: &TiltSettings) -> PyResult<Bound<'py
     }
     kwargs.set_item("shortcut", s.shortcut)?;
     kwargs.set_item("refinement", s.refinement)?;
+    kwargs.set_item("active_set", s.active_set)?;
     Ok(kwargs)
 }
 
@@ -869,11 +873,11 @@ macro_rules! solver_allocator {
             #[pyo3(signature = (vehicle, thrust_set = None, facets = None, *, rotor_weights = None,
                                 smoothing = None, wrench_weights = None, regularization = None,
                                 max_iter = None, tolerance = None, time_limit = None,
-                                shortcut = None, refinement = None),
+                                shortcut = None, refinement = None, active_set = None),
                    text_signature = "(vehicle, thrust_set='soc', facets=None, *, rotor_weights=None, \
                                      smoothing=0.0, wrench_weights=None, regularization=1e-06, \
                                      max_iter=100, tolerance=1e-08, time_limit=None, \
-                                     shortcut=True, refinement=False)")]
+                                     shortcut=True, refinement=False, active_set=True)")]
             #[allow(clippy::too_many_arguments)]
             fn new(
                 vehicle: &Bound<'_, PyAny>,
@@ -888,6 +892,7 @@ macro_rules! solver_allocator {
                 time_limit: Option<&Bound<'_, PyAny>>,
                 shortcut: Option<&Bound<'_, PyAny>>,
                 refinement: Option<&Bound<'_, PyAny>>,
+                active_set: Option<&Bound<'_, PyAny>>,
             ) -> Result<Self> {
                 let vehicle = instance::<PyTiltRotorVehicle>(vehicle, "vehicle", "a TiltRotorVehicle")?;
                 let settings = SettingsArgs {
@@ -902,6 +907,7 @@ macro_rules! solver_allocator {
                     time_limit,
                     shortcut,
                     refinement,
+                    active_set,
                 }
                 .read()?;
                 let vehicle = vehicle.get().0.clone();
@@ -972,6 +978,12 @@ macro_rules! solver_allocator {
             fn refinement(&self) -> bool {
                 self.settings.refinement
             }
+            /// Whether the dense dual active-set method solves first (Clarabel only when it
+            /// fails): the polytope's programs directly, the cone's Problem 2 by tangent cuts.
+            #[getter]
+            fn active_set(&self) -> bool {
+                self.settings.active_set
+            }
             /// The limit flags' relative tolerance: max(1e-6, 100 × tolerance) of each
             /// wrench component's reach (the solver stops within `tolerance`).
             #[getter]
@@ -1041,7 +1053,10 @@ is kept before translation). regularization: ρ (1e-6: keeps the fallback strict
 far too small to move a solution). max_iter (100), tolerance (1e-8), time_limit (s, None:
 none): Clarabel's limits. shortcut: try the closed-form optimum first (default on: exact
 when it lies in C, and then no program is solved). refinement: Clarabel's iterative
-refinement (off: same accuracy here, a third faster). Each setting is readable as a
+refinement (off: same accuracy here, a third faster). active_set: solve first with the
+warm-started dual active-set method, Clarabel only when it fails (default on; off:
+Clarabel alone, for comparison): the polytope's programs directly, the cone's Problem 2 by
+tangent cuts of an outer polytope. Each setting is readable as a
 property of the same name.
 
 Keeps its previous solution between calls; one allocator shared between threads

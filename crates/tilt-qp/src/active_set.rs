@@ -452,6 +452,7 @@ impl ActiveSet {
             }
             let k = self.w.len();
             self.dual_solve();
+
             // The nearest multiplier to cross zero on the way from λ to λ*.
             let mut block: Option<(usize, f64)> = None;
             for p in me..k {
@@ -501,6 +502,7 @@ impl ActiveSet {
             if self.add(me + j) {
                 continue;
             }
+
             // Dependent: λ_W − t r, λ_j = t keeps x and raises the dual objective; the
             // first inequality multiplier to reach zero leaves W.
             // Entries of r at rounding level are zeros: removing their row would leave the
@@ -532,6 +534,55 @@ impl ActiveSet {
                 put(&mut self.lambda, self.w.len() - 1, t);
             }
         }
+    }
+
+    /// Room for `extra` more inequalities, so that [`push_row`](Self::push_row) does not
+    /// allocate on the hot path.
+    pub fn reserve_rows(&mut self, extra: usize) {
+        self.rows.reserve_exact(extra);
+        self.in_w.reserve_exact(extra);
+    }
+
+    /// Number of inequalities.
+    pub fn row_count(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Appends the inequality `a · (x[2 rotor], x[2 rotor + 1]) ≤ b` (`a ≠ 0`) outside `W`;
+    /// false, and nothing changed, if the reserved room is used up or the row is not finite.
+    pub fn push_row(&mut self, rotor: usize, a: [f64; 2], b: f64) -> bool {
+        let norm = a[0].hypot(a[1]);
+        let fits = self.rows.len() < self.rows.capacity() && 2 * rotor + 1 < self.dim;
+        if !(fits && norm > 0.0 && (b / norm).is_finite() && (a[0] / norm).is_finite()) {
+            return false;
+        }
+        self.rows.push(Row {
+            var: 2 * rotor,
+            a: [a[0] / norm, a[1] / norm],
+            b: b / norm,
+        });
+        self.in_w.push(false);
+        true
+    }
+
+    /// Drops the inequalities from index `from` on that are not in `W`; those in `W` move
+    /// down in order, so the working set and its factor stay as they are.
+    pub fn drop_inactive_rows(&mut self, from: usize) {
+        let me = self.me;
+        let mut kept = from;
+        for k in from..self.rows.len() {
+            if !self.in_w.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            if let Some(id) = self.w.iter_mut().find(|id| **id == me + k) {
+                *id = me + kept;
+            }
+            self.rows.swap(kept, k);
+            self.in_w.swap(kept, k);
+            kept += 1;
+        }
+        self.rows.truncate(kept);
+        self.in_w.truncate(kept);
     }
 
     /// The last iterate: the optimum after [`ActiveSetStatus::Optimal`].

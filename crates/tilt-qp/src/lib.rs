@@ -5,8 +5,9 @@
 //! The per-rotor planar thrust vector `(f_y, f_z)` (rotor axes) is the design variable, so
 //! the allocation equation `u = Γ x` is linear; the non-convex speed/tilt limits are
 //! replaced by a convex set `C_i` (exact second-order cone or inscribed polygon), and a
-//! convex program is solved with Clarabel, built once and updated in place per command; on
-//! the polytope set a dense dual active-set method solves it first, warm-started.
+//! convex program is solved with Clarabel, built once and updated in place per command; a
+//! dense dual active-set method solves it first, warm-started: the polytope's programs
+//! directly, the cone's Problem 2 by tangent cuts of an outer polytope.
 //!
 //! Wrenches are `u = [f_x, f_y, f_z, τ_x, τ_y, τ_z]` in body axes (`z` up), as in the
 //! project's conventions.
@@ -25,6 +26,7 @@
 
 mod active_set;
 mod allocator;
+mod cuts;
 mod error;
 mod parallel;
 mod problem;

@@ -6,6 +6,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 use nalgebra::DMatrix;
 
 use crate::active_set::{ActiveSet, ActiveSetStatus};
+use crate::cuts::{outer_half_planes, Polyhedral};
 use crate::error::TiltError;
 use crate::sets::{half_planes, ThrustSet};
 use crate::settings::TiltSettings;
@@ -106,15 +107,19 @@ impl Conic {
     }
 }
 
-/// The active-set solver for a polytope program (`None` for the cone, when switched off,
-/// or when `H` cannot be inverted: then Clarabel alone), with `H⁻¹` from `hessian`.
+/// The active-set solver for a program, on the polytope or, for the cone, by its cuts
+/// (`None` when switched off or when `H` cannot be inverted: then Clarabel alone), with
+/// `H⁻¹` from `hessian`.
 fn active_set_for(
     vehicle: &TiltRotorVehicle,
     settings: &TiltSettings,
     hessian: &DMatrix<f64>,
     equalities: Vec<f64>,
-) -> Option<ActiveSet> {
-    if !settings.active_set || settings.thrust_set == ThrustSet::Soc {
+) -> Option<Polyhedral> {
+    // The cone's fallback stays on Clarabel: with its nearly flat Hessian (ρ in Γ's null
+    // space) the cuts cluster and the dual method cycles between near-parallel ones.
+    let cone_fallback = settings.thrust_set == ThrustSet::Soc && equalities.is_empty();
+    if !settings.active_set || cone_fallback {
         return None;
     }
     let hinv = hessian.clone().cholesky()?.inverse();
@@ -124,25 +129,32 @@ fn active_set_for(
     let planes: Vec<_> = vehicle
         .rotors()
         .iter()
-        .map(|r| half_planes(r, settings.thrust_set))
+        .map(|r| match settings.thrust_set {
+            ThrustSet::Soc => outer_half_planes(r, half_planes(r, ThrustSet::Soc)),
+            ThrustSet::Polytope { .. } => half_planes(r, settings.thrust_set),
+        })
         .collect();
     let scale = variable_limits(vehicle)
         .iter()
         .fold(0.0f64, |m, t| m.max(*t));
     // Symmetric: row-major is column-major.
-    Some(ActiveSet::new(
+    let solver = ActiveSet::new(
         hessian.iter().copied().collect(),
         hinv.iter().copied().collect(),
         equalities,
         &planes,
         scale,
-    ))
+    );
+    Some(match settings.thrust_set {
+        ThrustSet::Soc => Polyhedral::cone(solver, vehicle.rotors()),
+        ThrustSet::Polytope { .. } => Polyhedral::polytope(solver),
+    })
 }
 
 /// Runs the active-set solver if there is one: its status and iterations, or `None` when
 /// Clarabel must solve (no solver, or it failed).
 fn run_active_set(
-    solver: Option<&mut ActiveSet>,
+    solver: Option<&mut Polyhedral>,
     c: &[f64],
     e: &[f64],
 ) -> Option<(SolverStatus, u32)> {
@@ -159,12 +171,12 @@ fn run_active_set(
 
 /// The outcome of an active-set solve that ran.
 fn active_outcome(
-    solver: Option<&ActiveSet>,
+    solver: Option<&Polyhedral>,
     (status, iterations): (SolverStatus, u32),
 ) -> Outcome<'_> {
     Outcome {
         status,
-        x: solver.map_or(&[][..], ActiveSet::x),
+        x: solver.map_or(&[][..], Polyhedral::x),
         iterations,
     }
 }
@@ -248,7 +260,7 @@ fn check_bound(name: &'static str, bound: f64) -> Result<(), TiltError> {
 #[derive(Debug)]
 pub(crate) struct ExactProblem {
     conic: Conic,
-    active: Option<ActiveSet>,
+    active: Option<Polyhedral>,
     /// The active set's linear term `−2λ x_prev`.
     c: Vec<f64>,
     /// `D = diag(w_i + λ)`.
@@ -352,7 +364,7 @@ const ACTIVE_SET_REACH: f64 = 100.0;
 #[derive(Debug)]
 pub(crate) struct RelaxedProblem {
     conic: Conic,
-    active: Option<ActiveSet>,
+    active: Option<Polyhedral>,
     /// The active set's linear term `q`, unscaled.
     c: Vec<f64>,
     /// The largest component of any wrench the vehicle can produce.

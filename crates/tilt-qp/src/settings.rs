@@ -38,9 +38,9 @@ pub struct TiltSettings {
     /// regularised systems it leaves the iteration count and the accuracy the tests demand
     /// unchanged and costs about a third of the solve time (BENCHMARKS.md).
     pub refinement: bool,
-    /// Solve the polytope programs with the dense dual active-set method (warm-started from
-    /// the last call, Clarabel only when it fails); false: Clarabel alone. The cone always
-    /// uses Clarabel.
+    /// Solve the programs with the dense dual active-set method, warm-started from the last
+    /// call: the polytope's directly, the cone's by tangent cuts of its outer polytope;
+    /// Clarabel only when it fails. False: Clarabel alone.
     pub active_set: bool,
 }
 

@@ -58,9 +58,13 @@ fn fallback_objective(
 
 /// Settings that make every interior-point solve end with `status`. `NumericalError` is
 /// forced by `λ = 1e300`: `P ≈ 2λ I` lies beyond what Clarabel's equilibration rescales, so
-/// its steps break down at once (a gross failure, not a rounding accident).
+/// its steps break down at once (a gross failure, not a rounding accident). Clarabel alone
+/// (`active_set: false`): the active set and the cone's cuts would solve these programs.
 fn failing(status: TiltStatus) -> TiltSettings {
-    let default = TiltSettings::default();
+    let default = TiltSettings {
+        active_set: false,
+        ..TiltSettings::default()
+    };
     match status {
         TiltStatus::MaxIterations => TiltSettings {
             max_iter: 1,

@@ -1,0 +1,149 @@
+//! The cone's programs by tangent cuts on the active-set solver against Clarabel on the
+//! same programs.
+
+use tilt_qp::{
+    TiltAllocate, TiltAllocation, TiltAllocator, TiltRotorVehicle, TiltSettings, TiltStatus,
+};
+
+/// Commands compared in all (spread over the vehicles below); 200 in debug builds, where
+/// Clarabel at a tight tolerance is ten times slower.
+const COMMANDS: usize = if cfg!(debug_assertions) { 200 } else { 10_000 };
+
+/// xorshift64*: reproducible draws without a dependency.
+struct Draws(u64);
+
+impl Draws {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A thrust vector inside every rotor's cone set, from draws in [0, 1].
+fn inside(vehicle: &TiltRotorVehicle, draws: &[[f64; 2]]) -> Vec<f64> {
+    vehicle
+        .rotors()
+        .iter()
+        .zip(draws)
+        .flat_map(|(r, &[a, b])| {
+            let tilt = (2.0 * a - 1.0) * r.tilt_max;
+            let f_lo = r.thrust_min() / tilt.cos();
+            let f = f_lo + b * (r.thrust_max() - f_lo).max(0.0);
+            [-f * tilt.sin(), f * tilt.cos()]
+        })
+        .collect()
+}
+
+/// `|a − b|` relative to `scale`, the magnitude of the terms the costs sum (with smoothing
+/// Problem 2's cost `xᵀ D x − 2λ x_prevᵀ x` nearly cancels, so `|cost|` alone is no scale).
+fn relative(a: f64, b: f64, scale: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(scale).max(f64::MIN_POSITIVE)
+}
+
+/// A random walk of thrusts inside `C` (so a smooth stream, as in a control loop); every
+/// third command is scaled up by 1.2–3 so that most of those saturate. Both paths must
+/// agree on the status, the cut path's cost at the returned point must be Clarabel's or
+/// lower, up to 1e-9, every bound respected and every command built inside `C` solved
+/// (reproducing `u`).
+#[test]
+fn cone_cuts_match_clarabel_on_cone_programs() {
+    let mut rng = Draws(0x9E37_79B9_7F4A_7C15);
+    let configs: Vec<(usize, f64)> = [4usize, 6, 8, 12, 16]
+        .iter()
+        .flat_map(|&n| [(n, 0.0), (n, 0.3)])
+        .collect();
+    let per_config = COMMANDS / configs.len();
+    let (mut saturated, mut total, mut worst, mut below) = (0, 0, 0.0f64, 0);
+    for &(n, smoothing) in &configs {
+        let vehicle = TiltRotorVehicle::regular(n, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, 1.0).unwrap();
+        // Clarabel still solves the cone's fallback (and any program the cuts give up on):
+        // at 1e-13 in both allocators, so that only the cut path's error is compared.
+        let settings = TiltSettings {
+            shortcut: false,
+            tolerance: 1e-13,
+            max_iter: 400,
+            ..TiltSettings::default().with_smoothing(smoothing)
+        };
+        let mut fast = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
+        let mut reference = TiltAllocator::new(
+            vehicle.clone(),
+            TiltSettings {
+                active_set: false,
+                ..settings
+            },
+        )
+        .unwrap();
+        let mut draws: Vec<[f64; 2]> = (0..n).map(|_| [rng.unit(), rng.unit()]).collect();
+        for k in 0..per_config {
+            for d in draws.iter_mut() {
+                for v in d.iter_mut() {
+                    *v = (*v + 0.08 * (rng.unit() - 0.5)).clamp(0.0, 1.0);
+                }
+            }
+            let mut u = vehicle.wrench(&inside(&vehicle, &draws));
+            let producible = k % 3 != 0;
+            if !producible {
+                let gain = 1.2 + 1.8 * rng.unit();
+                u.iter_mut().for_each(|x| *x *= gain);
+            }
+            // Each command from the upright previous command (the solvers' warm state, cuts
+            // included, carries on): Clarabel's cone solves stop near 1e-9, and through the
+            // smoothing term its error on one command would move the next one's optimum.
+            let (mut a, mut b) = (TiltAllocation::new(n), TiltAllocation::new(n));
+            fast.allocate_row_into(&u, &mut a).unwrap();
+            reference.allocate_row_into(&u, &mut b).unwrap();
+            let what = format!("n = {n}, λ = {smoothing}, command {k}: {u:?}");
+            assert_eq!(a.status, b.status, "{what}");
+
+            let quadratic: f64 = a.thrust.as_flattened().iter().map(|x| x * x).sum();
+            // Both returned points lie in C (clipped to the true bounds), so neither cost is
+            // below the optimum: the cut path may beat Clarabel (whose cone solves stop near
+            // 1e-9 even when asked for 1e-13) but must not trail it by more than 1e-9.
+            let rel = relative(a.cost, b.cost, (1.0 + smoothing) * quadratic);
+            worst = worst.max(rel);
+            if a.cost < b.cost {
+                below += 1;
+            }
+            assert!(
+                a.cost <= b.cost || rel <= 1e-9,
+                "{what}: cost {} against Clarabel's {} ({:?}, {} and {} iterations)",
+                a.cost,
+                b.cost,
+                a.status,
+                a.iterations,
+                b.iterations
+            );
+            assert_eq!(a.violations, 0, "{what}");
+            if producible {
+                assert_eq!(a.status, TiltStatus::Solved, "{what}");
+            }
+            match a.status {
+                TiltStatus::Solved => {
+                    let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                    assert!(
+                        a.achieved
+                            .iter()
+                            .zip(&u)
+                            .all(|(p, q)| (p - q).abs() <= 1e-7 * scale),
+                        "{what}: produced {:?}",
+                        a.achieved
+                    );
+                }
+                TiltStatus::Saturated => saturated += 1,
+                other => panic!("{what}: {other:?}"),
+            }
+            total += 1;
+        }
+    }
+    println!(
+        "largest relative cost difference {worst:.2e} ({below} below Clarabel's), \
+         {saturated} of {total} saturated"
+    );
+    // The stream exercises both programs.
+    assert!(
+        saturated * 5 > total / 3 && saturated < total / 2,
+        "{saturated} of {total} saturated"
+    );
+}
