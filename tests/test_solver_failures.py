@@ -23,7 +23,8 @@ SATURATING = np.array([0.0, 0.0, 60.0, 1.0, 1.0, 1.0])
 def test_a_failed_solve_keeps_the_previous_command(cls, limits, status, command):
     good = cls(VEH, shortcut=False)
     assert good.allocate(HOVER).status == "solved"
-    limited = cls(VEH, shortcut=False, **limits)
+    # Clarabel alone: its limits do not bind the active set (the cone's cuts included).
+    limited = cls(VEH, shortcut=False, active_set=False, **limits)
     # Whatever its own first call gave (a failure keeps the upright start) is the previous
     # command the failed second call must return.
     limited_first = limited.allocate(HOVER)
