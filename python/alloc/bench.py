@@ -4,8 +4,8 @@ in the same run, written to a markdown table and a JSON file.
 Peers: the NumPy reference of this package, the least a NumPy user would write
 (`pinv @ v`, then clip), Clarabel's own Python bindings on the same vectoring-rotor program
 built once with only `b` updated, cvxpy with a parametrised problem, and for the polytope
-program DAQP (cold, as its Python API solves), OSQP (set up once, warm) and, if installed by
-hand, quadprog (GPL: never a dependency) and ProxQP.
+program DAQP (cold, as its Python API solves), OSQP (set up once, warm), ProxQP (dense, set
+up once) and, if installed by hand, quadprog (GPL: never a dependency).
 """
 
 from __future__ import annotations
@@ -339,6 +339,26 @@ def _polytope_peers(
             return prob.solve()
 
         peers.append(("OSQP from Python (set up once, warm, 1e-8)", osqp_solve))
+    except ImportError:
+        pass
+    try:
+        import proxsuite
+
+        n_in = len(b_in)
+        proxqp = proxsuite.proxqp.dense.QP(n2, 6, n_in)
+        proxqp.settings.eps_abs = 1e-8
+        proxqp.settings.verbose = False
+        # The default initial guess: warm-starting from the previous result (0.8.0) reported
+        # a tenth of producible wrenches infeasible, and crashed when no solve came first.
+        lower = np.full(n_in, -np.inf)
+        proxqp.init(2 * np.eye(n2), np.zeros(n2), gamma, np.zeros(6), a_in, lower, b_in)
+
+        def proxqp_solve(u: np.ndarray) -> Any:
+            proxqp.update(b=u)
+            proxqp.solve()
+            return proxqp.results.x
+
+        peers.append(("ProxQP from Python (dense, set up once, 1e-8)", proxqp_solve))
     except ImportError:
         pass
     try:
