@@ -452,7 +452,6 @@ impl ActiveSet {
             }
             let k = self.w.len();
             self.dual_solve();
-
             // The nearest multiplier to cross zero on the way from λ to λ*.
             let mut block: Option<(usize, f64)> = None;
             for p in me..k {
@@ -502,7 +501,6 @@ impl ActiveSet {
             if self.add(me + j) {
                 continue;
             }
-
             // Dependent: λ_W − t r, λ_j = t keeps x and raises the dual objective; the
             // first inequality multiplier to reach zero leaves W.
             // Entries of r at rounding level are zeros: removing their row would leave the
