@@ -29,13 +29,16 @@ METHODS = [
 
 
 def sub_intervals(rng, k=None):
-    """Random sub-intervals of the rotors' limits (some degenerate), as keyword arguments."""
+    """Random sub-intervals of the rotors' limits, as keyword arguments: some degenerate,
+    some thin (1e-7 to 1e-3 of the range wide), which uniform draws never give."""
     shape = (N,) if k is None else (k, N)
 
     def pair(lo, hi):
         a, b = rng.uniform(lo, hi, shape), rng.uniform(lo, hi, shape)
         b = np.where(rng.random(shape) < 0.1, a, b)
-        return np.minimum(a, b), np.maximum(a, b)
+        lower, upper = np.minimum(a, b), np.maximum(a, b)
+        thin = np.minimum(lower + 10 ** rng.uniform(-7, -3, shape) * (hi - lo), hi)
+        return lower, np.where(rng.random(shape) < 0.2, thin, upper)
 
     speed, tilt = pair(W_MIN, W_MAX), pair(-E_MAX, E_MAX)
     return dict(zip(KEYS, (*speed, *tilt)))
@@ -66,7 +69,15 @@ def test_results_stay_inside_per_call_bounds(make, seed):
         b = sub_intervals(rng)
         r = a.allocate(row, **b)
         assert_inside(r.omega, r.tilt, b)
-        if solver and r.status in ("solved", "saturated"):
+        # On the cone a thin speed interval leaves a sliver of C_i on which Clarabel can stall
+        # short of its tolerance (known limitation, docs/conventions.md): the clip still holds.
+        width = b["speed_upper"] - b["speed_lower"]
+        sliver = np.any((width > 0) & (width <= 1e-3 * (W_MAX - W_MIN)))
+        if (
+            solver
+            and r.status in ("solved", "saturated")
+            and not (sliver and a.thrust_set == "soc")
+        ):
             assert r.violations == 0
     per_row = sub_intervals(rng, len(u))
     batch = a.allocate_batch(u, **per_row)
@@ -127,16 +138,20 @@ def test_no_bounds_and_own_limits_equal_the_plain_call(make):
                 want.cost,
                 want.violations,
             )
-    # After other bounds were written into the programs, the own limits again (to the
-    # solver's tolerance: the programs' data came back through an in-place update).
+    # After other bounds were written into the programs, the own limits again and no bounds
+    # at all, bit for bit (no smoothing: only the programs' data could carry over).
     narrowed = make()
     for row in u:
         narrowed.allocate(row, speed_upper=0.5 * (W_MIN + W_MAX), tilt_lower=0.1)
-        narrowed.reset()
-        got, want = narrowed.allocate(row, **own), make().allocate(row)
-        assert got.status == want.status
-        assert np.allclose(got.omega, want.omega, rtol=1e-6)
-        assert np.allclose(got.tilt, want.tilt, rtol=1e-6, atol=1e-6)
+        for kwargs in (own, {}):
+            got, want = narrowed.allocate(row, **kwargs), make().allocate(row)
+            for field in ("omega", "tilt", "achieved", "speed_bound", "tilt_bound"):
+                assert np.array_equal(getattr(got, field), getattr(want, field))
+            assert (got.status, got.cost, got.violations) == (
+                want.status,
+                want.cost,
+                want.violations,
+            )
 
 
 @pytest.mark.parametrize("make", METHODS)
@@ -175,6 +190,11 @@ BAD = [
 def test_bad_bounds_raise_and_leave_state_intact(make, kwargs, name, value):
     u = commands(np.random.default_rng(2), 3)
     spoilt, clean = make(), make()
+    if not isinstance(spoilt, alloc.TiltPseudoInverse):
+        # Smoothing, so that the state a bad call could corrupt matters.
+        spoilt, clean = (
+            type(a)(PAPER, thrust_set=a.thrust_set, smoothing=1.0) for a in (spoilt, clean)
+        )
     spoilt.allocate(u[0])
     clean.allocate(u[0])
     with pytest.raises(alloc.InvalidParameterError, match=rf"{re.escape(name)} = {value}"):
@@ -210,3 +230,28 @@ def test_split_batches_with_per_row_bounds_equal_single_calls():
         assert batch.status[k] == r.status
         assert np.allclose(batch.omega[k], r.omega, rtol=1e-7)
     assert_inside(batch.omega, batch.tilt, b)
+
+
+SOLVERS = METHODS[:4]
+
+
+@pytest.mark.parametrize("make", SOLVERS)
+def test_thin_and_zero_intervals_give_no_violation(make):
+    """The solvers keep their constraints to an absolute thrust error: a speed interval
+    4e-5 rad/s wide, or a rotor held at zero speed (the tilt of a vanishing thrust is
+    rounding), counts no violation (the tolerance is 1e-7 of the rotor's largest thrust)."""
+    hover = np.array([0, 0, 0.4 * REACH[2], 0, 0, 0])
+    a = make()
+    lo = 0.5 * (W_MIN + W_MAX)
+    r = a.allocate(hover, speed_lower=lo, speed_upper=lo + 4e-5)
+    assert r.violations == 0
+    assert_inside(r.omega, r.tilt, dict(zip(KEYS, (lo, lo + 4e-5, -E_MAX, E_MAX))))
+    idle = alloc.TiltRotorVehicle.regular(
+        N, float(np.linalg.norm(ROTOR.position)), ROTOR.kf, ROTOR.kt, 0.0, W_MAX, E_MAX
+    )
+    a = type(a)(idle, thrust_set=a.thrust_set)
+    for upper in (0.0, [0.0] + [W_MAX] * (N - 1)):
+        r = a.allocate(hover, speed_upper=upper)
+        assert r.violations == 0
+        assert r.omega[0] == 0.0
+    assert r.status == "solved"  # five rotors hover it

@@ -44,12 +44,16 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// One vectoring-rotor allocation. Picklable.
 ///
 /// omega: rotor speeds, rad/s, within each rotor's limits; tilt: tilt angles ε, rad, within
-/// ±tilt_max (both within the call's speed_lower … tilt_upper when given); thrust: planar thrust (f_y, f_z) per rotor in rotor axes, N, shape (n, 2);
+/// ±tilt_max (both within the call's speed_lower … tilt_upper when given); thrust: planar
+/// thrust (f_y, f_z) per rotor in rotor axes, N, shape (n, 2);
 /// achieved: the wrench Γ x they produce, [fx, fy, fz, tx, ty, tz]; status: "solved",
 /// "saturated" (not producible: the closest wrench in the fallback's weighted sense, or by
 /// clipping for the pseudo-inverse), "max_iterations", "max_time" or "numerical_error" (the
 /// previous command is kept); iterations: solver iterations (interior-point or active-set);
-/// violations: speed/tilt bounds the raw output violated before the final clip.
+/// violations: speed/tilt bounds the raw output violated before the final clip, by more
+/// than 1e-7 of the rotor's largest thrust k_f omega_max² (radially for a speed bound, across
+/// the tilt bound's ray for a tilt bound: this covers the solver's tolerance, but for the
+/// cone on a speed interval thinner than about 1e-3 of the range, where it can count some).
 ///
 /// wrench_error: |W (Γx − u)|, the 2-norm of the weighted residual at the returned thrusts,
 /// W the allocator's wrench_weights: the one measure comparable across methods.
@@ -638,7 +642,10 @@ impl BoundsArgs<'_, '_> {
         let own: Vec<[f64; 4]> = vehicle
             .rotors()
             .iter()
-            .map(|r| [r.omega_min, r.omega_max, -r.tilt_max, r.tilt_max])
+            .map(|r| {
+                let RotorBounds { speed, tilt } = RotorBounds::of(r);
+                [speed[0], speed[1], tilt[0], tilt[1]]
+            })
             .collect();
         let mut values = Vec::with_capacity(4);
         for (k, (ob, name)) in sides.into_iter().enumerate() {

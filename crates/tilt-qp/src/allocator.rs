@@ -104,8 +104,10 @@ pub struct TiltAllocation {
     /// Solver iterations (interior-point, or active-set for polytope sets), all solves
     /// together.
     pub iterations: u32,
-    /// Speed and tilt bounds the method's raw output violated before the final clip
-    /// (0 for the optimisation methods up to the solver tolerance).
+    /// Speed and tilt bounds the method's raw output violated before the final clip, by
+    /// more than [`crate::BOUND_TOLERANCE`] of `T_max` in thrust (0 for the optimisation
+    /// methods, whose tolerance it covers; but on the cone a speed interval thinner than
+    /// about 1e-3 of the range can make Clarabel stop short of it, and count some).
     pub violations: u32,
     /// `|W (Γ x − u)|`, the 2-norm of the weighted wrench residual at the returned thrusts,
     /// `W` the allocator's wrench weights ([`TiltAllocate::wrench_weights`]): the same
@@ -220,7 +222,7 @@ impl TiltAllocation {
             bounds_of(vehicle, bounds).zip(pairs).zip(outputs)
         {
             let (raw_omega, raw_tilt) = speed_and_tilt(rotor, *f);
-            self.violations += violations(&b, raw_omega, raw_tilt);
+            self.violations += violations(rotor, &b, raw_omega, raw_tilt);
             (*omega, *tilt, *thrust) = clip(rotor, &b, raw_omega, raw_tilt);
         }
         self.achieved = vehicle.wrench(self.thrust.as_flattened());
@@ -257,9 +259,10 @@ struct Limits {
 pub const CLOSED_FORM_LIMIT_TOLERANCE: f64 = 1e-9;
 
 /// The least limit flags' tolerance of the interior-point methods: Clarabel stops when its
-/// residuals fall below `tolerance` (1e-8 by default) relative to the data, and the final clip
-/// to the true bounds moves a rotor by up to [`crate::BOUND_TOLERANCE`] (1e-7); 1e-6 of the
-/// reach is above both. A looser solver `tolerance` raises it to `100 × tolerance`.
+/// residuals fall below `tolerance` (1e-8 by default) relative to the data, and the final
+/// clip to the true bounds moves a thrust by up to [`crate::BOUND_TOLERANCE`] (1e-7) of
+/// `T_max`; 1e-6 of the reach is above both. A looser solver `tolerance` raises it to
+/// `100 × tolerance`.
 pub const SOLVER_LIMIT_TOLERANCE: f64 = 1e-6;
 
 fn solver_limit_tolerance(settings: &TiltSettings) -> f64 {

@@ -157,8 +157,9 @@ fn run_active_set(
     let (status, iterations) = solver?.solve(c, e);
     let status = match status {
         ActiveSetStatus::Optimal => SolverStatus::Solved,
-        // C holds the upright thrust: without equalities a claim of infeasibility is
-        // rounding (huge commands), and Clarabel, which scales them, decides.
+        // C is never empty (it holds its floor's mid point, whatever the call's bounds):
+        // without equalities a claim of infeasibility is rounding (huge commands), and
+        // Clarabel, which scales them, decides.
         ActiveSetStatus::Infeasible if !e.is_empty() => SolverStatus::PrimalInfeasible,
         ActiveSetStatus::Infeasible | ActiveSetStatus::Failed => return None,
     };
@@ -302,6 +303,14 @@ impl SetLayout {
         }
     }
 
+    /// Writes the vehicle's own limits into `conic` through the in-place update, right after
+    /// set-up: Clarabel equilibrates updated data in one pass, set-up's in several, so only
+    /// then does a fresh program hold the same bits as one whose bounds came back to these.
+    fn write_own(&mut self, conic: &mut Conic, vehicle: &TiltRotorVehicle) {
+        let own: Vec<RotorBounds> = vehicle.rotors().iter().map(RotorBounds::of).collect();
+        self.write(conic, None, vehicle, &own);
+    }
+
     /// Writes the values into `conic` and, if there is one, the active set.
     fn write(
         &mut self,
@@ -386,7 +395,7 @@ impl ExactProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
-        let layout = layout.locate(&a);
+        let mut layout = layout.locate(&a);
         // Clarabel's ½ xᵀ P x: P = 2D.
         let p_columns: Vec<Vec<(usize, f64)>> = diagonal
             .iter()
@@ -394,7 +403,8 @@ impl ExactProblem {
             .map(|(j, d)| vec![(j, 2.0 * d)])
             .collect();
         let p = csc(2 * n, &p_columns);
-        let conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 6)?;
+        let mut conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 6)?;
+        layout.write_own(&mut conic, vehicle);
         let hessian = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
             2 * n,
             diagonal.iter().map(|d| 2.0 * d),
@@ -557,13 +567,14 @@ impl RelaxedProblem {
             &mut cones,
         );
         let a = csc(b.len(), &columns);
-        let layout = layout.locate(&a);
+        let mut layout = layout.locate(&a);
         let mut conic = Conic::new(&p, &a, &b, &cones, settings.clarabel()?, 0)?;
         // Clarabel equilibrates an updated `P` in one pass, set-up's in several: the last
         // bits differ. Written through the update once now, `P` holds the same bits in a
         // fresh program as after any rescaling and back, so a result does not depend on
-        // the commands before it.
+        // the commands before it. The same for `C` (`A` and `b`) and per-call bounds.
         conic.set_p(&p);
+        layout.write_own(&mut conic, vehicle);
         Ok(Self {
             conic,
             active: active_set_for(vehicle, settings, &hessian, Vec::new()),

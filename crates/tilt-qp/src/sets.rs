@@ -117,7 +117,7 @@ pub fn check_rotor_bounds(
             if lo > hi {
                 return Err(TiltError::described(
                     name(&format!("{kind}_upper")),
-                    format!("{hi:?}, below {kind}_lower = {lo:?}"),
+                    format!("{hi:?}, below {} = {lo:?}", name(&format!("{kind}_lower"))),
                     "at least the lower bound of the same rotor",
                 ));
             }
@@ -274,8 +274,7 @@ pub(crate) fn clip(rotor: &Rotor, b: &RotorBounds, omega: f64, tilt: f64) -> (f6
 }
 
 /// `x` moved up (`grow`) or down by `tol |x| + tol`, written `x (1 ± tol) ± tol` so that
-/// `ε_max` gives the bits of the symmetric tests `|ε| ≤ ε_max (1 + tol) + tol` and
-/// `|ε| ≥ ε_max (1 − tol) − tol`.
+/// `ε_max` gives the bits of the symmetric test `|ε| ≥ ε_max (1 − tol) − tol`.
 fn widened(x: f64, tol: f64, grow: bool) -> f64 {
     let relative = tol.copysign(x);
     if grow {
@@ -285,15 +284,27 @@ fn widened(x: f64, tol: f64, grow: bool) -> f64 {
     }
 }
 
-/// Relative tolerance within which a command counts as respecting a bound.
+/// Tolerance within which a command counts as respecting a bound, as a fraction of the
+/// rotor's largest thrust `T_max = k_f ω_max²`: the thrust the speed and tilt give may lie
+/// up to `BOUND_TOLERANCE T_max` outside the call's bounds, radially for a speed bound
+/// (`k_f ω² ≥ k_f ω_lo² − tol`, `≤ k_f ω_hi² + tol`), across the ray of a tilt bound for a
+/// tilt bound (`|f| (ε − ε_hi) ≤ tol`). The solvers keep their constraints, of order
+/// `T_max`, to `tolerance` (1e-8 by default) of the data: an absolute error in thrust, which
+/// a bound relative to `ω` or `ε` alone would not cover on thin intervals or at small
+/// thrust. A looser solver `tolerance` can count violations of its size, and so can a
+/// sliver of the cone's set (a speed interval thinner than about 1e-3 of the range), where
+/// Clarabel can stop short of its tolerance.
 pub const BOUND_TOLERANCE: f64 = 1e-7;
 
-/// How many of the call's bounds (speed, tilt) the command violates.
-pub(crate) fn violations(b: &RotorBounds, omega: f64, tilt: f64) -> u32 {
-    let tol = BOUND_TOLERANCE;
+/// How many of the call's bounds (speed, tilt) the command violates by more than
+/// [`BOUND_TOLERANCE`].
+pub(crate) fn violations(rotor: &Rotor, b: &RotorBounds, omega: f64, tilt: f64) -> u32 {
+    let tol = BOUND_TOLERANCE * rotor.thrust_max();
+    let thrust = |w: f64| rotor.kf * w * w;
     let ([w_lo, w_hi], [lo, hi]) = (b.speed, b.tilt);
-    let speed_ok = omega >= w_lo * (1.0 - tol) && omega <= w_hi * (1.0 + tol);
-    let tilt_ok = tilt <= widened(hi, tol, true) && -tilt <= widened(-lo, tol, true);
+    let f = thrust(omega);
+    let speed_ok = f >= thrust(w_lo) - tol && f <= thrust(w_hi) + tol;
+    let tilt_ok = f * (tilt - hi) <= tol && f * (lo - tilt) <= tol;
     u32::from(!speed_ok) + u32::from(!tilt_ok)
 }
 
@@ -431,7 +442,7 @@ mod tests {
                     continue;
                 }
                 let (omega, tilt) = speed_and_tilt(&r, f);
-                assert_eq!(violations(&b, omega, tilt), 0, "{b:?} {set:?}: {f:?}");
+                assert_eq!(violations(&r, &b, omega, tilt), 0, "{b:?} {set:?}: {f:?}");
             }
         }
     }
