@@ -1086,7 +1086,7 @@ macro_rules! solver_allocator {
                 self.settings.refinement
             }
             /// Whether the dense dual active-set method solves first (Clarabel only when it
-            /// fails): the polytope's programs directly, the cone's Problem 2 by tangent cuts.
+            /// fails): the polytope's programs directly, the cone's by moving tangents.
             #[getter]
             fn active_set(&self) -> bool {
                 self.settings.active_set
@@ -1187,9 +1187,9 @@ none): Clarabel's limits. shortcut: try the closed-form optimum first (default o
 when it lies in C, and then no program is solved). refinement: Clarabel's iterative
 refinement (off: same accuracy here, a third faster). active_set: solve first with the
 warm-started dual active-set method, Clarabel only when it fails (default on; off:
-Clarabel alone, for comparison): the polytope's programs directly, the cone's Problem 2 by
-tangent cuts of an outer polytope. Each setting is readable as a
-property of the same name.
+Clarabel alone, for comparison): the polytope's programs directly, the cone's by tangents
+of an outer polytope moved as in sequential quadratic programming. Each setting is readable
+as a property of the same name.
 
 Keeps its previous solution between calls; one allocator shared between threads
 serialises its calls. Pickles as its configuration (a fresh state on the other side).

@@ -54,6 +54,8 @@ pub(crate) enum ActiveSetStatus {
 const SINGULAR: f64 = 1e-9;
 /// Entries of `r = G⁻¹ A_W H⁻¹ a_j` below `DEPENDENT · |r|∞` count as zero.
 const DEPENDENT: f64 = 1e-9;
+/// Dependent additions of the same row, with no other one between, that count as a cycle.
+const CYCLE: u32 = 3;
 /// Feasibility tolerance, relative to the largest thrust (rows have unit normals).
 const FEASIBILITY: f64 = 1e-11;
 
@@ -91,6 +93,8 @@ pub(crate) struct ActiveSet {
     healthy: bool,
     /// Whether `W` changed since its factor was last computed from scratch.
     updated: bool,
+    /// Whether rows of `W` or `H` changed since: its factor is out of date.
+    stale: bool,
 }
 
 fn at(v: &[f64], i: usize) -> f64 {
@@ -144,6 +148,7 @@ impl ActiveSet {
             c: vec![0.0; dim],
             healthy: true,
             updated: false,
+            stale: false,
         };
         solver.reset();
         solver
@@ -437,6 +442,9 @@ impl ActiveSet {
         if !self.healthy || !self.x_free.iter().all(|v| v.is_finite()) {
             return (ActiveSetStatus::Failed, 0);
         }
+        if std::mem::take(&mut self.stale) && !self.refactor() {
+            self.reset();
+        }
         self.lambda.iter_mut().for_each(|l| *l = 0.0);
         let status = self.iterate();
         if status.0 == ActiveSetStatus::Failed {
@@ -448,6 +456,9 @@ impl ActiveSet {
     fn iterate(&mut self) -> (ActiveSetStatus, u32) {
         let me = self.me;
         let mut iterations = 0;
+        // Dependent additions of one row in a row of them: on a degenerate vertex (three
+        // rows of one rotor through nearly one point) the swaps cycle without progress.
+        let mut repeats = (usize::MAX, 0u32);
         loop {
             iterations += 1;
             if iterations > self.max_iter {
@@ -504,6 +515,14 @@ impl ActiveSet {
             if self.add(me + j) {
                 continue;
             }
+            repeats = if repeats.0 == j {
+                (j, repeats.1 + 1)
+            } else {
+                (j, 1)
+            };
+            if repeats.1 > CYCLE {
+                return (ActiveSetStatus::Failed, iterations);
+            }
             // Dependent: λ_W − t r, λ_j = t keeps x and raises the dual objective; the
             // first inequality multiplier to reach zero leaves W.
             // Entries of r at rounding level are zeros: removing their row would leave the
@@ -549,53 +568,49 @@ impl ActiveSet {
         }
     }
 
-    /// Room for `extra` more inequalities, so that [`push_row`](Self::push_row) does not
-    /// allocate on the hot path.
-    pub fn reserve_rows(&mut self, extra: usize) {
-        self.rows.reserve_exact(extra);
-        self.in_w.reserve_exact(extra);
-    }
-
-    /// Number of inequalities.
-    pub fn row_count(&self) -> usize {
-        self.rows.len()
-    }
-
-    /// Appends the inequality `a · (x[2 rotor], x[2 rotor + 1]) ≤ b` (`a ≠ 0`) outside `W`;
-    /// false, and nothing changed, if the reserved room is used up or the row is not finite.
-    pub fn push_row(&mut self, rotor: usize, a: [f64; 2], b: f64) -> bool {
+    /// Rewrites inequality `k` as `a · (x[var], x[var + 1]) ≤ b` on the same rotor
+    /// (`a ≠ 0`, normalised here); false, and nothing changed, if not finite. A row of `W`
+    /// stays in it: the next solve refactors (or drops `W` if it no longer factors).
+    pub fn set_row(&mut self, k: usize, a: [f64; 2], b: f64) -> bool {
         let norm = a[0].hypot(a[1]);
-        let fits = self.rows.len() < self.rows.capacity() && 2 * rotor + 1 < self.dim;
-        if !(fits && norm > 0.0 && (b / norm).is_finite() && (a[0] / norm).is_finite()) {
+        let Some(row) = self.rows.get_mut(k) else {
+            return false;
+        };
+        let new = [a[0] / norm, a[1] / norm, b / norm];
+        if !(norm > 0.0 && new.iter().all(|v| v.is_finite())) {
             return false;
         }
-        self.rows.push(Row {
-            var: 2 * rotor,
-            a: [a[0] / norm, a[1] / norm],
-            b: b / norm,
-        });
-        self.in_w.push(false);
+        (row.a, row.b) = ([new[0], new[1]], new[2]);
+        self.stale |= self.in_w.get(k).copied().unwrap_or(false);
         true
     }
 
-    /// Drops the inequalities from index `from` on that are not in `W`; those in `W` move
-    /// down in order, so the working set and its factor stay as they are.
-    pub fn drop_inactive_rows(&mut self, from: usize) {
-        let me = self.me;
-        let mut kept = from;
-        for k in from..self.rows.len() {
-            if !self.in_w.get(k).copied().unwrap_or(false) {
-                continue;
-            }
-            if let Some(id) = self.w.iter_mut().find(|id| **id == me + k) {
-                *id = me + kept;
-            }
-            self.rows.swap(kept, k);
-            self.in_w.swap(kept, k);
-            kept += 1;
+    /// Replaces `H` and `H⁻¹` (same size, row-major, symmetric); the working set stays, and
+    /// the next solve refactors it.
+    pub fn set_hessian(&mut self, hessian: &[f64], hinv: &[f64]) {
+        for (dst, src) in [(&mut self.hessian, hessian), (&mut self.hinv, hinv)] {
+            dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s);
         }
-        self.rows.truncate(kept);
-        self.in_w.truncate(kept);
+        self.stale = true;
+    }
+
+    /// Caps the iterations of a solve at `cap` (`10 dim + 50` from [`new`](Self::new)).
+    pub fn cap_iterations(&mut self, cap: u32) {
+        self.max_iter = cap;
+    }
+
+    /// `H` and `H⁻¹` as given to [`new`](Self::new) or [`set_hessian`](Self::set_hessian).
+    pub fn hessian(&self) -> (&[f64], &[f64]) {
+        (&self.hessian, &self.hinv)
+    }
+
+    /// Each inequality of `W` at the last iterate, with its multiplier.
+    pub fn active_rows(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let me = self.me;
+        self.w
+            .iter()
+            .zip(&self.lambda)
+            .filter_map(move |(id, l)| id.checked_sub(me).map(|k| (k, *l)))
     }
 
     /// The last iterate: the optimum after [`ActiveSetStatus::Optimal`].

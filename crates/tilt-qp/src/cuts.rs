@@ -1,14 +1,19 @@
-//! The exact cone's programs on the active-set solver, by outer approximation (Kelley's
-//! cutting planes, *The cutting-plane method for solving convex programs*, J. SIAM 8(4),
-//! 1960): each `C_i` (wedge, floor and the disk `|f_i| ≤ T_max`) is replaced by a polytope
-//! that contains it, the wedge and floor with tangents of the disk; while a rotor's thrust
-//! leaves its disk, the tangent at the radial projection of that thrust (the disk's
-//! supporting line there) is added and the program re-solved from the last working set.
-//! Each polytope contains `C`, so a solution that lies in `C` is the cone program's
-//! optimum, and a polytope without solution proves that `C` has none.
+//! The exact cone's programs on the active-set solver, by outer approximation: each `C_i`
+//! (wedge, floor and the disk `|f_i| ≤ T_max`) is replaced by a polytope that contains it,
+//! the wedge and floor with tangents of the disk, plus one moving tangent per rotor. While
+//! a rotor's thrust leaves its disk, its moving tangent goes to the radial projection of
+//! that thrust: the linearisation of `|f_i| − T_max ≤ 0` there, as in sequential quadratic
+//! programming (Nocedal & Wright, *Numerical Optimization*, 2nd ed., §18.1, eq. 18.11),
+//! whose Lagrangian Hessian adds `ν_i t_i t_iᵀ / |f_i|` (`ν_i` the disk's multiplier, `t_i`
+//! the tangent direction) to the objective: it converges in a few rounds where Kelley's
+//! cutting planes (the tangents alone) crawl and pile near-parallel cuts that make the dual
+//! method cycle. Every polytope contains `C`, so a polytope without solution proves that `C`
+//! has none; the answer is certified on the objective itself: a solution of the polytope
+//! program without the added curvature that lies in `C` is the cone program's optimum.
+//! The starting polytope is built on each call's bounds, and every call starts from it.
 
 use crate::active_set::{ActiveSet, ActiveSetStatus};
-use crate::sets::HalfPlane;
+use crate::sets::{thrust_cap, HalfPlane, RotorBounds};
 use crate::vehicle::Rotor;
 
 /// Excess of a thrust over its disk's radius that counts as inside, relative to the largest
@@ -18,26 +23,67 @@ const CONE_TOLERANCE: f64 = 1e-10;
 /// Tangents of the starting polytope per rotor, evenly spaced over `[−ε_max, ε_max]`.
 const START_TANGENTS: usize = 17;
 /// Re-solves per call before Clarabel takes over.
-const MAX_ROUNDS: u32 = 24;
+const MAX_ROUNDS: u32 = 16;
+/// Rows of one rotor's own cone set before its tangents: the wedge's two and the floor.
+const LINEAR_ROWS: usize = 3;
 
-/// The starting polytope of one rotor: its wedge and floor, then tangents of the disk.
-pub(crate) fn outer_half_planes(rotor: &Rotor, mut planes: Vec<HalfPlane>) -> Vec<HalfPlane> {
-    let radius = rotor.thrust_max();
-    let tangents = if rotor.tilt_max > 0.0 {
+/// The starting polytope of one rotor on its own limits: its wedge and floor (`planes`,
+/// [`LINEAR_ROWS`] of them), then tangents of the disk, the last of them the moving one,
+/// parked.
+pub(crate) fn outer_half_planes(rotor: &Rotor, planes: Vec<HalfPlane>) -> Vec<HalfPlane> {
+    let own = RotorBounds::of(rotor);
+    let mut rows = Vec::new();
+    outer_rows(rotor, &own, &planes, &mut rows);
+    rows
+}
+
+/// One rotor's starting polytope for a call's bounds `b` onto `rows`: `linear` (the wedge
+/// and floor of [`half_planes_within`](crate::sets::half_planes_within)), then
+/// [`START_TANGENTS`] tangents of the disk `k_f ω_hi²` evenly spaced over `[ε_lo, ε_hi]`
+/// (fewer on a narrower interval, never closer than on the rotor's own, the rest parked;
+/// one on a rotor that does not tilt), then the moving tangent, parked.
+fn outer_rows(rotor: &Rotor, b: &RotorBounds, linear: &[HalfPlane], rows: &mut Vec<HalfPlane>) {
+    let radius = thrust_cap(rotor, b);
+    let [lo, hi] = b.tilt;
+    let (width, own) = (hi - lo, 2.0 * rotor.tilt_max);
+    let room = if rotor.tilt_max > 0.0 {
         START_TANGENTS
     } else {
         1
     };
-    let step = 2.0 * rotor.tilt_max / (tangents.max(2) - 1) as f64;
-    planes.extend((0..tangents).map(|k| {
+    let used = if width >= own {
+        room
+    } else {
+        let spaced = ((room - 1) as f64 * width / own).floor();
+        1 + if spaced.is_finite() && spaced > 0.0 {
+            spaced as usize
+        } else {
+            0
+        }
+    }
+    .min(room);
+    let step = if used > 1 {
+        width / (used - 1) as f64
+    } else {
+        0.0
+    };
+    let first = if used > 1 { lo } else { 0.5 * (lo + hi) };
+    rows.extend_from_slice(linear);
+    rows.extend((0..used).map(|k| {
         // A thrust of magnitude f at tilt φ is f (−sin φ, cos φ).
-        let phi = -rotor.tilt_max + k as f64 * step;
+        let phi = first + k as f64 * step;
         ([-phi.sin(), phi.cos()], radius)
     }));
-    planes
+    rows.extend((used..=room).map(|_| parked(radius)));
 }
 
-/// The active-set solver and, for the cone, its cuts.
+/// The moving tangent before any cut: `f_z ≤ 4 T_max`, never reached (the starting
+/// polytope holds `f_z ≤ T_max`).
+fn parked(radius: f64) -> HalfPlane {
+    ([0.0, 1.0], 4.0 * radius)
+}
+
+/// The active-set solver and, for the cone, its moving tangents.
 #[derive(Debug, Clone)]
 pub(crate) struct Polyhedral {
     solver: ActiveSet,
@@ -46,18 +92,105 @@ pub(crate) struct Polyhedral {
 
 #[derive(Debug, Clone)]
 struct Cuts {
-    /// Each rotor's disk radius `T_max`.
+    /// Each rotor's disk radius for the call, `k_f ω_hi²`.
     radius: Vec<f64>,
     /// Excess over a radius that counts as inside.
     slack: f64,
-    /// Rows of the starting polytope; the cuts follow them.
-    base: usize,
-    /// Cuts kept over calls: beyond this many, those outside the working set are dropped
-    /// at the start of a call.
-    keep: usize,
-    /// Whether the call's bounds are narrower than the vehicle's: the cuts and the starting
-    /// polytope are the vehicle's own disks and wedges, so Clarabel solves such calls.
-    standing_aside: bool,
+    /// Each rotor's moving tangent (the last row of its block).
+    moving: Vec<usize>,
+    /// The rotor each row is a tangent of, if it is one.
+    tangent_of: Vec<Option<usize>>,
+    /// The objective's own `H` and `H⁻¹`, and room for them with the curvature added.
+    hessian: Vec<f64>,
+    hinv: Vec<f64>,
+    curved_hessian: Vec<f64>,
+    curved_hinv: Vec<f64>,
+    column: Vec<f64>,
+    /// Per rotor, the disk's multiplier `ν_i` at the last iterate, then the curvature
+    /// `σ_i = ν_i / |f_i|` along the unit tangent `t_i`.
+    multiplier: Vec<f64>,
+    curvature: Vec<(f64, [f64; 2])>,
+    /// Whether the solver holds the curved objective.
+    curved: bool,
+    /// Room for the rows of a call's starting polytope.
+    rows: Vec<HalfPlane>,
+}
+
+impl Cuts {
+    /// `H + Σ σ_i t_i t_iᵀ` and its inverse by one Sherman–Morrison update per curved rotor
+    /// (each term is rank one and positive, so every denominator exceeds 1).
+    fn curve(&mut self) {
+        let dim = self.column.len();
+        self.curved_hessian.copy_from_slice(&self.hessian);
+        self.curved_hinv.copy_from_slice(&self.hinv);
+        for (i, &(sigma, t)) in self.curvature.iter().enumerate() {
+            if sigma <= 0.0 {
+                continue;
+            }
+            let (p, q) = (2 * i, 2 * i + 1);
+            for (hrow, v) in self
+                .curved_hinv
+                .chunks_exact(dim)
+                .zip(self.column.iter_mut())
+            {
+                *v = at(hrow, p) * t[0] + at(hrow, q) * t[1];
+            }
+            let tv = t[0] * at(&self.column, p) + t[1] * at(&self.column, q);
+            let factor = sigma / (1.0 + sigma * tv);
+            for (hrow, vr) in self.curved_hinv.chunks_exact_mut(dim).zip(&self.column) {
+                for (h, vc) in hrow.iter_mut().zip(&self.column) {
+                    *h -= factor * vr * vc;
+                }
+            }
+            for (a, ta) in [(p, t[0]), (q, t[1])] {
+                for (b, tb) in [(p, t[0]), (q, t[1])] {
+                    if let Some(h) = self.curved_hessian.get_mut(a * dim + b) {
+                        *h += sigma * ta * tb;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Without equalities, each disk's multiplier from the objective's gradient `g = H p + c`
+    /// at `p`, `x` with every thrust outside its disk brought radially onto it:
+    /// `ν_i = max(0, −d_i · g_i)`, `d_i = p_i / |p_i|`, for rotors on their disk. Unlike
+    /// the polytope's multipliers, spread over the tangents of a vertex off the disk, it
+    /// varies smoothly with the iterate on a nearly flat objective.
+    fn radial_multipliers(&mut self, x: &[f64], c: &[f64]) {
+        let dim = self.column.len();
+        for (p, (i, &radius)) in self
+            .column
+            .chunks_exact_mut(2)
+            .zip(self.radius.iter().enumerate())
+        {
+            let f = [at(x, 2 * i), at(x, 2 * i + 1)];
+            let shrink = (radius / f[0].hypot(f[1])).min(1.0);
+            p.copy_from_slice(&[f[0] * shrink, f[1] * shrink]);
+        }
+        for (i, (m, &radius)) in self.multiplier.iter_mut().zip(&self.radius).enumerate() {
+            let (pi, pj) = (at(&self.column, 2 * i), at(&self.column, 2 * i + 1));
+            let norm = pi.hypot(pj);
+            *m = 0.0;
+            if norm < radius - self.slack {
+                continue;
+            }
+            let gradient = |j: usize| {
+                let row = self.hessian.get(j * dim..(j + 1) * dim).unwrap_or(&[]);
+                row.iter()
+                    .zip(&self.column)
+                    .map(|(h, p)| h * p)
+                    .sum::<f64>()
+                    + at(c, j)
+            };
+            let radial = (pi * gradient(2 * i) + pj * gradient(2 * i + 1)) / norm;
+            *m = (-radial).max(0.0);
+        }
+    }
+}
+
+fn at(v: &[f64], i: usize) -> f64 {
+    v.get(i).copied().unwrap_or(0.0)
 }
 
 impl Polyhedral {
@@ -66,18 +199,41 @@ impl Polyhedral {
         Self { solver, cone: None }
     }
 
-    /// The cone program's solver on `solver`, built on the rows of
-    /// [`outer_half_planes`] of `rotors`.
-    pub fn cone(mut solver: ActiveSet, rotors: &[Rotor]) -> Self {
+    /// The cone program's solver on `solver`, built on `planes`, each rotor's
+    /// [`outer_half_planes`].
+    pub fn cone(mut solver: ActiveSet, rotors: &[Rotor], planes: &[Vec<HalfPlane>]) -> Self {
+        // A solve that cycles fails early: Clarabel takes over. (On the paper's vehicle the
+        // rounds that succeed take at most 40 iterations; cycling took the whole 170.)
+        solver.cap_iterations(u32::try_from(4 * 2 * rotors.len() + 8).unwrap_or(u32::MAX));
+        let tangent_of: Vec<Option<usize>> = planes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| (0..p.len()).map(move |k| (k >= LINEAR_ROWS).then_some(i)))
+            .collect();
+        let moving = planes
+            .iter()
+            .scan(0, |end, p| {
+                *end += p.len();
+                Some(end.saturating_sub(1))
+            })
+            .collect();
+        let (hessian, hinv) = solver.hessian();
+        let (hessian, hinv) = (hessian.to_vec(), hinv.to_vec());
         let n = rotors.len();
-        // A call adds at most n cuts a round; kept cuts are at most 4n.
-        solver.reserve_rows(4 * n + n * MAX_ROUNDS as usize);
         let cone = Cuts {
             radius: rotors.iter().map(Rotor::thrust_max).collect(),
             slack: CONE_TOLERANCE * rotors.iter().map(Rotor::thrust_max).fold(1.0, f64::max),
-            base: solver.row_count(),
-            keep: 4 * n,
-            standing_aside: false,
+            moving,
+            tangent_of,
+            curved_hessian: hessian.clone(),
+            curved_hinv: hinv.clone(),
+            column: vec![0.0; 2 * n],
+            hessian,
+            hinv,
+            multiplier: vec![0.0; n],
+            curvature: vec![(0.0, [0.0; 2]); n],
+            curved: false,
+            rows: Vec::with_capacity(planes.iter().map(Vec::len).sum()),
         };
         Self {
             solver,
@@ -85,68 +241,101 @@ impl Polyhedral {
         }
     }
 
-    /// A call's thrust set, every rotor's half-planes in order: the polytope's rows are
-    /// rewritten; the cone's cuts stand aside unless the bounds are the vehicle's `own`.
-    pub fn set_planes(&mut self, planes: &[HalfPlane], own: bool) {
-        match self.cone.as_mut() {
-            None => self.solver.set_planes(planes),
-            Some(cone) => cone.standing_aside = !own,
+    /// A call's thrust set: every rotor's half-planes in order (`planes`, the linear ones
+    /// for the cone) for `bounds` of `rotors`. The polytope's rows are rewritten; the cone's
+    /// starting polytope and disks are rebuilt on the bounds.
+    pub fn set_bounds(&mut self, planes: &[HalfPlane], rotors: &[Rotor], bounds: &[RotorBounds]) {
+        let Some(cone) = self.cone.as_mut() else {
+            self.solver.set_planes(planes);
+            return;
+        };
+        cone.rows.clear();
+        for ((rotor, b), linear) in rotors.iter().zip(bounds).zip(planes.chunks(LINEAR_ROWS)) {
+            outer_rows(rotor, b, linear, &mut cone.rows);
         }
+        for (radius, (rotor, b)) in cone.radius.iter_mut().zip(rotors.iter().zip(bounds)) {
+            *radius = thrust_cap(rotor, b);
+        }
+        self.solver.set_planes(&cone.rows);
     }
 
-    /// Solves with linear term `c` and equality right-hand side `e`; for the cone,
-    /// `Failed` also when the rounds or the room for cuts run out, or when its cuts stand
-    /// aside. The iterations of every round are summed.
+    /// Solves with linear term `c` and equality right-hand side `e`; for the cone, `Failed`
+    /// also when the rounds run out or a tangent cannot be set. The iterations of every
+    /// round are summed.
     pub fn solve(&mut self, c: &[f64], e: &[f64]) -> (ActiveSetStatus, u32) {
-        let Some((base, keep, aside)) = self
-            .cone
-            .as_ref()
-            .map(|cone| (cone.base, cone.keep, cone.standing_aside))
-        else {
+        let Some(cone) = self.cone.as_mut() else {
             return self.solver.solve(c, e);
         };
-        if aside {
-            return (ActiveSetStatus::Failed, 0);
+        // Every call starts from the starting polytope: a round's optimum depends on its
+        // polytope alone (the active set refactors canonically), so results do not depend
+        // on the commands before.
+        for (&row, &radius) in cone.moving.iter().zip(&cone.radius) {
+            let (a, b) = parked(radius);
+            self.solver.set_row(row, a, b);
         }
-        if self.solver.row_count() > base + keep {
-            self.solver.drop_inactive_rows(base);
-        }
+        cone.curvature.iter_mut().for_each(|k| k.0 = 0.0);
         let mut total = 0u32;
         for _ in 0..MAX_ROUNDS {
+            let curved = cone.curvature.iter().any(|k| k.0 > 0.0);
+            if curved {
+                cone.curve();
+                self.solver
+                    .set_hessian(&cone.curved_hessian, &cone.curved_hinv);
+            } else if cone.curved {
+                self.solver.set_hessian(&cone.hessian, &cone.hinv);
+            }
+            cone.curved = curved;
+            // The curvature's anchor is the last iterate, where `t_i ⟂ f_i`: the linear
+            // term is unchanged.
             let (status, iterations) = self.solver.solve(c, e);
             total = total.saturating_add(iterations);
             if status != ActiveSetStatus::Optimal {
                 return (status, total);
             }
-            match self.add_cuts() {
-                Some(0) => return (ActiveSetStatus::Optimal, total),
-                Some(_) => {}
-                None => break,
+            if e.is_empty() {
+                cone.radial_multipliers(self.solver.x(), c);
+            } else {
+                cone.multiplier.iter_mut().for_each(|m| *m = 0.0);
+                for (k, l) in self.solver.active_rows() {
+                    if let Some(Some(i)) = cone.tangent_of.get(k) {
+                        if let Some(m) = cone.multiplier.get_mut(*i) {
+                            *m += l;
+                        }
+                    }
+                }
+            }
+            let mut outside = false;
+            for (i, (&radius, &row)) in cone.radius.iter().zip(&cone.moving).enumerate() {
+                let x = self.solver.x();
+                let f = [at(x, 2 * i), at(x, 2 * i + 1)];
+                let norm = f[0].hypot(f[1]);
+                let sigma = at(&cone.multiplier, i) / norm;
+                let direction = [f[0] / norm, f[1] / norm];
+                if let Some(k) = cone.curvature.get_mut(i) {
+                    *k = if sigma.is_finite() && sigma > 0.0 {
+                        (sigma, [-direction[1], direction[0]])
+                    } else {
+                        (0.0, [0.0; 2])
+                    };
+                }
+                let out = norm > radius + cone.slack;
+                outside |= out;
+                // The linearisation of |g| − T at f, |f| + f·(g − f)/|f| − T ≤ 0, is d·g ≤ T;
+                // on the disk after a curved round it moves there too, for the check.
+                if (out || (curved && sigma > 0.0)) && !self.solver.set_row(row, direction, radius)
+                {
+                    return (ActiveSetStatus::Failed, total);
+                }
+            }
+            if !outside {
+                if !curved {
+                    return (ActiveSetStatus::Optimal, total);
+                }
+                // In C on the curved objective: once more on the program's own.
+                cone.curvature.iter_mut().for_each(|k| k.0 = 0.0);
             }
         }
         (ActiveSetStatus::Failed, total)
-    }
-
-    /// The tangent cut at the radial projection of every thrust outside its disk: how many,
-    /// or `None` if the room for cuts ran out.
-    fn add_cuts(&mut self) -> Option<usize> {
-        let cone = self.cone.as_ref()?;
-        let mut added = 0;
-        for (rotor, &radius) in cone.radius.iter().enumerate() {
-            let x = self.solver.x();
-            let (fy, fz) = (
-                x.get(2 * rotor).copied().unwrap_or(0.0),
-                x.get(2 * rotor + 1).copied().unwrap_or(0.0),
-            );
-            let norm = fy.hypot(fz);
-            if norm > radius + cone.slack {
-                if !self.solver.push_row(rotor, [fy / norm, fz / norm], radius) {
-                    return None;
-                }
-                added += 1;
-            }
-        }
-        Some(added)
     }
 
     /// The last iterate: the optimum after [`ActiveSetStatus::Optimal`].
@@ -181,7 +370,7 @@ mod tests {
             &planes,
             radius,
         );
-        let mut cone = Polyhedral::cone(solver, &[rotor]);
+        let mut cone = Polyhedral::cone(solver, &[rotor], &planes);
         for tilt in [0.05f64, -0.3, 0.7] {
             let t = [-2.0 * radius * tilt.sin(), 2.0 * radius * tilt.cos()];
             let (status, _) = cone.solve(&[-2.0 * t[0], -2.0 * t[1]], &[]);

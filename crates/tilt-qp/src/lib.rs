@@ -7,7 +7,8 @@
 //! replaced by a convex set `C_i` (exact second-order cone or inscribed polygon), and a
 //! convex program is solved with Clarabel, built once and updated in place per command; a
 //! dense dual active-set method solves it first, warm-started: the polytope's programs
-//! directly, the cone's Problem 2 by tangent cuts of an outer polytope.
+//! directly, the cone's by tangents of an outer polytope that move as in sequential
+//! quadratic programming.
 //!
 //! Wrenches are `u = [f_x, f_y, f_z, τ_x, τ_y, τ_z]` in body axes (`z` up), as in the
 //! project's conventions.

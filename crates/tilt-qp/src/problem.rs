@@ -115,7 +115,7 @@ impl Conic {
     }
 }
 
-/// The active-set solver for a program, on the polytope or, for the cone, by its cuts
+/// The active-set solver for a program, on the polytope or, for the cone, by its moving tangents
 /// (`None` when switched off or when `H` cannot be inverted: then Clarabel alone), with
 /// `H⁻¹` from `hessian`.
 fn active_set_for(
@@ -124,10 +124,7 @@ fn active_set_for(
     hessian: &DMatrix<f64>,
     equalities: Vec<f64>,
 ) -> Option<Polyhedral> {
-    // The cone's fallback stays on Clarabel: with its nearly flat Hessian (ρ in Γ's null
-    // space) the cuts cluster and the dual method cycles between near-parallel ones.
-    let cone_fallback = settings.thrust_set == ThrustSet::Soc && equalities.is_empty();
-    if !settings.active_set || cone_fallback {
+    if !settings.active_set {
         return None;
     }
     let hinv = hessian.clone().cholesky()?.inverse();
@@ -154,7 +151,7 @@ fn active_set_for(
         scale,
     );
     Some(match settings.thrust_set {
-        ThrustSet::Soc => Polyhedral::cone(solver, vehicle.rotors()),
+        ThrustSet::Soc => Polyhedral::cone(solver, vehicle.rotors(), &planes),
         ThrustSet::Polytope { .. } => Polyhedral::polytope(solver),
     })
 }
@@ -334,12 +331,7 @@ impl SetLayout {
         self.fill(vehicle.rotors(), bounds);
         conic.set_thrust_set(self);
         if let Some(active) = active {
-            let own = vehicle
-                .rotors()
-                .iter()
-                .zip(bounds)
-                .all(|(rotor, b)| *b == RotorBounds::of(rotor));
-            active.set_planes(&self.planes, own);
+            active.set_bounds(&self.planes, vehicle.rotors(), bounds);
         }
     }
 }

@@ -102,13 +102,14 @@ pub fn check_rotor_bounds(
         ];
         for (kind, [lo, hi], [min, max], limit) in limits {
             for (side, v) in [("lower", lo), ("upper", hi)] {
-                let name = name(&format!("{kind}_{side}"));
+                // Named only on error: a valid call formats nothing.
+                let name = || name(&format!("{kind}_{side}"));
                 if !v.is_finite() {
-                    return Err(TiltError::invalid(name, v, "finite"));
+                    return Err(TiltError::invalid(name(), v, "finite"));
                 }
                 if v < min || v > max {
                     return Err(TiltError::described(
-                        name,
+                        name(),
                         format!("{v:?}, outside the rotor's [{limit}] = [{min:?}, {max:?}]"),
                         "inside the rotor's own limits",
                     ));

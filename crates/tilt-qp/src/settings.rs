@@ -39,8 +39,9 @@ pub struct TiltSettings {
     /// unchanged and costs about a third of the solve time (BENCHMARKS.md).
     pub refinement: bool,
     /// Solve the programs with the dense dual active-set method, warm-started from the last
-    /// call: the polytope's directly, the cone's Problem 2 by tangent cuts of an outer
-    /// polytope (the cone's fallback stays on Clarabel); Clarabel only when it fails.
+    /// call: the polytope's directly, the cone's (Problem 2 and the fallback) by tangents of
+    /// an outer polytope moved as in sequential quadratic programming; Clarabel only when
+    /// it fails.
     /// False: Clarabel alone.
     pub active_set: bool,
 }
