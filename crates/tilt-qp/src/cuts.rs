@@ -1,19 +1,20 @@
 //! The exact cone's programs on the active-set solver, by outer approximation: each `C_i`
 //! (wedge, floor and the disk `|f_i| ≤ T_max`) is replaced by a polytope that contains it,
-//! the wedge and floor with tangents of the disk, plus one moving tangent per rotor. While
-//! a rotor's thrust leaves its disk, its moving tangent goes to the radial projection of
-//! that thrust: the linearisation of `|f_i| − T_max ≤ 0` there, as in sequential quadratic
-//! programming (Nocedal & Wright, *Numerical Optimization*, 2nd ed., §18.1, eq. 18.11),
-//! whose Lagrangian Hessian adds `ν_i t_i t_iᵀ / |f_i|` (`ν_i` the disk's multiplier, `t_i`
-//! the tangent direction) to the objective: it converges in a few rounds where Kelley's
-//! cutting planes (the tangents alone) crawl and pile near-parallel cuts that make the dual
-//! method cycle. Every polytope contains `C`, so a polytope without solution proves that `C`
-//! has none; the answer is certified on the objective itself: a solution of the polytope
+//! the wedge and floor with a grid of tangents of the disk. While a rotor's thrust leaves
+//! its disk, the grid tangent nearest in angle turns to the radial projection of that
+//! thrust (the others back on the grid): the linearisation of `|f_i| − T_max ≤ 0` there, as
+//! in sequential quadratic programming (Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
+//! §18.1, eq. 18.11), whose Lagrangian Hessian adds `ν_i t_i t_iᵀ / |f_i|` (`ν_i` the disk's
+//! multiplier, `t_i` the tangent direction) to the objective. It converges in a few rounds
+//! where Kelley's cutting planes (cuts added, no curvature) crawl, and no two tangents of a
+//! rotor come closer than half the grid's spacing: near-parallel ones made the dual method
+//! cycle. Every polytope contains `C`, so a polytope without solution proves that `C` has
+//! none; the answer is certified on the objective itself: a solution of the polytope
 //! program without the added curvature that lies in `C` is the cone program's optimum.
 //! The starting polytope is built on each call's bounds, and every call starts from it.
 
 use crate::active_set::{ActiveSet, ActiveSetStatus};
-use crate::sets::{thrust_cap, HalfPlane, RotorBounds};
+use crate::sets::{half_planes, thrust_cap, HalfPlane, RotorBounds, ThrustSet};
 use crate::vehicle::Rotor;
 
 /// Excess of a thrust over its disk's radius that counts as inside, relative to the largest
@@ -28,8 +29,7 @@ const MAX_ROUNDS: u32 = 16;
 const LINEAR_ROWS: usize = 3;
 
 /// The starting polytope of one rotor on its own limits: its wedge and floor (`planes`,
-/// [`LINEAR_ROWS`] of them), then tangents of the disk, the last of them the moving one,
-/// parked.
+/// [`LINEAR_ROWS`] of them), then its grid of tangents of the disk.
 pub(crate) fn outer_half_planes(rotor: &Rotor, planes: Vec<HalfPlane>) -> Vec<HalfPlane> {
     let own = RotorBounds::of(rotor);
     let mut rows = Vec::new();
@@ -37,12 +37,41 @@ pub(crate) fn outer_half_planes(rotor: &Rotor, planes: Vec<HalfPlane>) -> Vec<Ha
     rows
 }
 
+/// One rotor's tangents: `used` of them at tilts `first + k step` (`k < used`), from row
+/// `row` on.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    row: usize,
+    first: f64,
+    step: f64,
+    used: usize,
+}
+
+impl Grid {
+    /// The row of the tangent nearest in angle to tilt `phi`.
+    fn nearest(&self, phi: f64) -> usize {
+        let k = if self.step > 0.0 {
+            ((phi - self.first) / self.step).round()
+        } else {
+            0.0
+        };
+        let last = self.used.saturating_sub(1) as f64;
+        // `as` saturates NaN to 0.
+        self.row + k.clamp(0.0, last) as usize
+    }
+}
+
 /// One rotor's starting polytope for a call's bounds `b` onto `rows`: `linear` (the wedge
-/// and floor of [`half_planes_within`](crate::sets::half_planes_within)), then
+/// and floor of [`half_planes_within`](crate::sets::half_planes_within)), then a grid of
 /// [`START_TANGENTS`] tangents of the disk `k_f ω_hi²` evenly spaced over `[ε_lo, ε_hi]`
 /// (fewer on a narrower interval, never closer than on the rotor's own, the rest parked;
-/// one on a rotor that does not tilt), then the moving tangent, parked.
-fn outer_rows(rotor: &Rotor, b: &RotorBounds, linear: &[HalfPlane], rows: &mut Vec<HalfPlane>) {
+/// one on a rotor that does not tilt). Returns the grid.
+fn outer_rows(
+    rotor: &Rotor,
+    b: &RotorBounds,
+    linear: &[HalfPlane],
+    rows: &mut Vec<HalfPlane>,
+) -> Grid {
     let radius = thrust_cap(rotor, b);
     let [lo, hi] = b.tilt;
     let (width, own) = (hi - lo, 2.0 * rotor.tilt_max);
@@ -69,16 +98,23 @@ fn outer_rows(rotor: &Rotor, b: &RotorBounds, linear: &[HalfPlane], rows: &mut V
     };
     let first = if used > 1 { lo } else { 0.5 * (lo + hi) };
     rows.extend_from_slice(linear);
+    let row = rows.len();
     rows.extend((0..used).map(|k| {
         // A thrust of magnitude f at tilt φ is f (−sin φ, cos φ).
         let phi = first + k as f64 * step;
         ([-phi.sin(), phi.cos()], radius)
     }));
-    rows.extend((used..=room).map(|_| parked(radius)));
+    rows.extend((used..room).map(|_| parked(radius)));
+    Grid {
+        row,
+        first,
+        step,
+        used,
+    }
 }
 
-/// The moving tangent before any cut: `f_z ≤ 4 T_max`, never reached (the starting
-/// polytope holds `f_z ≤ T_max`).
+/// A grid slot left unused by a narrow tilt interval: `f_z ≤ 4 T_max`, never reached (the
+/// grid holds a tangent at the interval's middle).
 fn parked(radius: f64) -> HalfPlane {
     ([0.0, 1.0], 4.0 * radius)
 }
@@ -96,8 +132,9 @@ struct Cuts {
     radius: Vec<f64>,
     /// Excess over a radius that counts as inside.
     slack: f64,
-    /// Each rotor's moving tangent (the last row of its block).
-    moving: Vec<usize>,
+    /// Each rotor's grid, and the row of it turned off the grid, if any.
+    grid: Vec<Grid>,
+    turned: Vec<Option<usize>>,
     /// The rotor each row is a tangent of, if it is one.
     tangent_of: Vec<Option<usize>>,
     /// The objective's own `H` and `H⁻¹`, and room for them with the curvature added.
@@ -112,7 +149,7 @@ struct Cuts {
     curvature: Vec<(f64, [f64; 2])>,
     /// Whether the solver holds the curved objective.
     curved: bool,
-    /// Room for the rows of a call's starting polytope.
+    /// The rows of the call's starting polytope.
     rows: Vec<HalfPlane>,
 }
 
@@ -150,6 +187,25 @@ impl Cuts {
                 }
             }
         }
+    }
+
+    /// Turns rotor `i`'s grid tangent nearest to `direction` (a unit thrust direction) to
+    /// it, the one turned before back on the grid; false if a row cannot be set.
+    fn turn(&mut self, solver: &mut ActiveSet, i: usize, direction: [f64; 2]) -> bool {
+        let (Some(grid), Some(&radius)) = (self.grid.get(i), self.radius.get(i)) else {
+            return false;
+        };
+        let row = grid.nearest((-direction[0]).atan2(direction[1]));
+        let Some(turned) = self.turned.get_mut(i) else {
+            return false;
+        };
+        if let Some(&(a, b)) = turned.filter(|&r| r != row).and_then(|r| self.rows.get(r)) {
+            if let Some(r) = *turned {
+                solver.set_row(r, a, b);
+            }
+        }
+        *turned = Some(row);
+        solver.set_row(row, direction, radius)
     }
 
     /// Without equalities, each disk's multiplier from the objective's gradient `g = H p + c`
@@ -199,31 +255,34 @@ impl Polyhedral {
         Self { solver, cone: None }
     }
 
-    /// The cone program's solver on `solver`, built on `planes`, each rotor's
-    /// [`outer_half_planes`].
-    pub fn cone(mut solver: ActiveSet, rotors: &[Rotor], planes: &[Vec<HalfPlane>]) -> Self {
+    /// The cone program's solver on `solver`, built on the rows of
+    /// [`outer_half_planes`] of `rotors`.
+    pub fn cone(mut solver: ActiveSet, rotors: &[Rotor]) -> Self {
         // A solve that cycles fails early: Clarabel takes over. (On the paper's vehicle the
         // rounds that succeed take at most 40 iterations; cycling took the whole 170.)
         solver.cap_iterations(u32::try_from(4 * 2 * rotors.len() + 8).unwrap_or(u32::MAX));
-        let tangent_of: Vec<Option<usize>> = planes
-            .iter()
-            .enumerate()
-            .flat_map(|(i, p)| (0..p.len()).map(move |k| (k >= LINEAR_ROWS).then_some(i)))
-            .collect();
-        let moving = planes
-            .iter()
-            .scan(0, |end, p| {
-                *end += p.len();
-                Some(end.saturating_sub(1))
-            })
-            .collect();
+        let mut rows = Vec::new();
+        let mut tangent_of = Vec::new();
+        let mut grid = Vec::with_capacity(rotors.len());
+        for (i, rotor) in rotors.iter().enumerate() {
+            let own = RotorBounds::of(rotor);
+            let start = rows.len();
+            grid.push(outer_rows(
+                rotor,
+                &own,
+                &half_planes(rotor, ThrustSet::Soc),
+                &mut rows,
+            ));
+            tangent_of.extend((start..rows.len()).map(|k| (k - start >= LINEAR_ROWS).then_some(i)));
+        }
         let (hessian, hinv) = solver.hessian();
         let (hessian, hinv) = (hessian.to_vec(), hinv.to_vec());
         let n = rotors.len();
         let cone = Cuts {
             radius: rotors.iter().map(Rotor::thrust_max).collect(),
             slack: CONE_TOLERANCE * rotors.iter().map(Rotor::thrust_max).fold(1.0, f64::max),
-            moving,
+            grid,
+            turned: vec![None; n],
             tangent_of,
             curved_hessian: hessian.clone(),
             curved_hinv: hinv.clone(),
@@ -233,7 +292,7 @@ impl Polyhedral {
             multiplier: vec![0.0; n],
             curvature: vec![(0.0, [0.0; 2]); n],
             curved: false,
-            rows: Vec::with_capacity(planes.iter().map(Vec::len).sum()),
+            rows,
         };
         Self {
             solver,
@@ -250,9 +309,11 @@ impl Polyhedral {
             return;
         };
         cone.rows.clear();
-        for ((rotor, b), linear) in rotors.iter().zip(bounds).zip(planes.chunks(LINEAR_ROWS)) {
-            outer_rows(rotor, b, linear, &mut cone.rows);
+        let rotors_planes = rotors.iter().zip(bounds).zip(planes.chunks(LINEAR_ROWS));
+        for (grid, ((rotor, b), linear)) in cone.grid.iter_mut().zip(rotors_planes) {
+            *grid = outer_rows(rotor, b, linear, &mut cone.rows);
         }
+        cone.turned.iter_mut().for_each(|t| *t = None);
         for (radius, (rotor, b)) in cone.radius.iter_mut().zip(rotors.iter().zip(bounds)) {
             *radius = thrust_cap(rotor, b);
         }
@@ -269,9 +330,10 @@ impl Polyhedral {
         // Every call starts from the starting polytope: a round's optimum depends on its
         // polytope alone (the active set refactors canonically), so results do not depend
         // on the commands before.
-        for (&row, &radius) in cone.moving.iter().zip(&cone.radius) {
-            let (a, b) = parked(radius);
-            self.solver.set_row(row, a, b);
+        for row in cone.turned.iter_mut().filter_map(Option::take) {
+            if let Some(&(a, b)) = cone.rows.get(row) {
+                self.solver.set_row(row, a, b);
+            }
         }
         cone.curvature.iter_mut().for_each(|k| k.0 = 0.0);
         let mut total = 0u32;
@@ -305,7 +367,8 @@ impl Polyhedral {
                 }
             }
             let mut outside = false;
-            for (i, (&radius, &row)) in cone.radius.iter().zip(&cone.moving).enumerate() {
+            for i in 0..cone.radius.len() {
+                let radius = at(&cone.radius, i);
                 let x = self.solver.x();
                 let f = [at(x, 2 * i), at(x, 2 * i + 1)];
                 let norm = f[0].hypot(f[1]);
@@ -322,8 +385,7 @@ impl Polyhedral {
                 outside |= out;
                 // The linearisation of |g| − T at f, |f| + f·(g − f)/|f| − T ≤ 0, is d·g ≤ T;
                 // on the disk after a curved round it moves there too, for the check.
-                if (out || (curved && sigma > 0.0)) && !self.solver.set_row(row, direction, radius)
-                {
+                if (out || (curved && sigma > 0.0)) && !cone.turn(&mut self.solver, i, direction) {
                     return (ActiveSetStatus::Failed, total);
                 }
             }
@@ -370,7 +432,7 @@ mod tests {
             &planes,
             radius,
         );
-        let mut cone = Polyhedral::cone(solver, &[rotor], &planes);
+        let mut cone = Polyhedral::cone(solver, &[rotor]);
         for tilt in [0.05f64, -0.3, 0.7] {
             let t = [-2.0 * radius * tilt.sin(), 2.0 * radius * tilt.cos()];
             let (status, _) = cone.solve(&[-2.0 * t[0], -2.0 * t[1]], &[]);

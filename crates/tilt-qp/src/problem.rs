@@ -151,7 +151,7 @@ fn active_set_for(
         scale,
     );
     Some(match settings.thrust_set {
-        ThrustSet::Soc => Polyhedral::cone(solver, vehicle.rotors(), &planes),
+        ThrustSet::Soc => Polyhedral::cone(solver, vehicle.rotors()),
         ThrustSet::Polytope { .. } => Polyhedral::polytope(solver),
     })
 }
