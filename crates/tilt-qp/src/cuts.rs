@@ -458,4 +458,61 @@ mod tests {
         assert!((cone.x()[1] - radius / 2.0).abs() < 1e-12 * radius);
         assert!(cone.x()[0].abs() < 1e-12 * radius);
     }
+
+    /// On any tilt interval a rotor's block keeps its size; its tangents touch the call's
+    /// disk inside the interval, no two closer than on the rotor's own grid; the nearest
+    /// tangent to a tilt is the grid's nearest.
+    #[test]
+    fn grids_on_narrow_intervals() {
+        let vehicle = TiltRotorVehicle::regular(4, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, 1.0).unwrap();
+        let rotor = vehicle.rotors()[0].clone();
+        let own = RotorBounds::of(&rotor);
+        let linear = half_planes(&rotor, ThrustSet::Soc);
+        let own_step = 2.0 * rotor.tilt_max / (START_TANGENTS - 1) as f64;
+        for (lo, hi) in [
+            (-1.0, 1.0),
+            (-0.3, 0.5),
+            (0.2, 0.2 + 1e-9),
+            (0.4, 0.4),
+            (-0.1, 0.05),
+        ] {
+            let b = RotorBounds {
+                speed: [150.0, 400.0],
+                tilt: [lo * rotor.tilt_max, hi * rotor.tilt_max],
+            };
+            let mut rows = Vec::new();
+            let grid = outer_rows(&rotor, &b, &linear, &mut rows);
+            assert_eq!(rows.len(), LINEAR_ROWS + START_TANGENTS);
+            assert!(grid.used >= 1 && grid.used <= START_TANGENTS);
+            let cap = thrust_cap(&rotor, &b);
+            let tilts: Vec<f64> = rows[grid.row..grid.row + grid.used]
+                .iter()
+                .map(|&(a, r)| {
+                    assert!((a[0].hypot(a[1]) - 1.0).abs() < 1e-15 && r == cap);
+                    (-a[0]).atan2(a[1])
+                })
+                .collect();
+            for t in &tilts {
+                assert!(*t >= b.tilt[0] - 1e-15 && *t <= b.tilt[1] + 1e-15, "{t}");
+            }
+            for pair in tilts.windows(2) {
+                assert!(pair[1] - pair[0] >= own_step * (1.0 - 1e-12), "{tilts:?}");
+            }
+            for k in 0..=100 {
+                let phi = b.tilt[0] - 0.1 + (b.tilt[1] - b.tilt[0] + 0.2) * k as f64 / 100.0;
+                let best = (0..grid.used)
+                    .min_by(|&i, &j| (tilts[i] - phi).abs().total_cmp(&(tilts[j] - phi).abs()))
+                    .unwrap();
+                let got = grid.nearest(phi) - grid.row;
+                assert!(
+                    (tilts[got] - phi).abs() <= (tilts[best] - phi).abs() + 1e-12,
+                    "{phi}: {got} against {best}"
+                );
+            }
+        }
+        // The rotor's own interval gives the construction's rows.
+        let mut rows = Vec::new();
+        outer_rows(&rotor, &own, &linear, &mut rows);
+        assert_eq!(rows, outer_half_planes(&rotor, linear));
+    }
 }

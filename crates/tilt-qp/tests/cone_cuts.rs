@@ -1,5 +1,5 @@
-//! The cone's programs by tangent cuts on the active-set solver against Clarabel on the
-//! same programs.
+//! The cone's programs (Problem 2 and the fallback) by moving tangents on the active-set
+//! solver against Clarabel on the same programs.
 
 use tilt_qp::{
     TiltAllocate, TiltAllocation, TiltAllocator, TiltRotorVehicle, TiltSettings, TiltStatus,
@@ -58,8 +58,8 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
     let (mut saturated, mut total, mut worst, mut below) = (0, 0, 0.0f64, 0);
     for &(n, smoothing) in &configs {
         let vehicle = TiltRotorVehicle::regular(n, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, 1.0).unwrap();
-        // Clarabel still solves the cone's fallback (and any program the cuts give up on):
-        // at 1e-13 in both allocators, so that only the cut path's error is compared.
+        // Clarabel solves any program the tangents give up on: at 1e-13 in both allocators,
+        // so that only the tangent path's error is compared.
         let settings = TiltSettings {
             shortcut: false,
             tolerance: 1e-13,
@@ -88,9 +88,9 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
                 let gain = 1.2 + 1.8 * rng.unit();
                 u.iter_mut().for_each(|x| *x *= gain);
             }
-            // Each command from the upright previous command (the solvers' warm state, cuts
-            // included, carries on): Clarabel's cone solves stop near 1e-9, and through the
-            // smoothing term its error on one command would move the next one's optimum.
+            // Each command from the upright previous command (the solvers' warm state carries
+            // on): Clarabel's cone solves stop near 1e-9, and through the smoothing term its
+            // error on one command would move the next one's optimum.
             let (mut a, mut b) = (TiltAllocation::new(n), TiltAllocation::new(n));
             fast.allocate_row_into(&u, &mut a).unwrap();
             reference.allocate_row_into(&u, &mut b).unwrap();
@@ -146,4 +146,84 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
         saturated * 5 > total / 3 && saturated < total / 2,
         "{saturated} of {total} saturated"
     );
+}
+
+/// A rate-limited stream on the cone: each command's per-call bounds come from the previous
+/// result through `rate_bounds`, so the starting polytope is rebuilt on every call and
+/// most commands saturate (a speed or tilt step is cut short). Statuses agree with
+/// Clarabel's, the cost at the returned point is Clarabel's or lower up to 1e-9, and no
+/// bound is missed. Both allocators follow the cut path's results, so they see the same
+/// bounds.
+#[test]
+fn cone_cuts_match_clarabel_on_rate_limited_streams() {
+    let mut rng = Draws(0x5DEE_CE66_D1CE_4E5B);
+    let (rate, tilt_rate, dt) = (2000.0, 4.0, 0.005);
+    let rows = COMMANDS / 10;
+    let mut saturated = 0;
+    for n in [4usize, 6, 8] {
+        let vehicle = TiltRotorVehicle::regular(n, 0.25, 2.5e-5, 5e-7, 100.0, 500.0, 1.0).unwrap();
+        let settings = TiltSettings {
+            tolerance: 1e-13,
+            max_iter: 400,
+            ..TiltSettings::default()
+        };
+        let mut fast = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
+        let mut reference = TiltAllocator::new(
+            vehicle.clone(),
+            TiltSettings {
+                active_set: false,
+                ..settings
+            },
+        )
+        .unwrap();
+        let limits = |f: fn(&tilt_qp::Rotor) -> [f64; 2], side: usize| -> Vec<f64> {
+            vehicle.rotors().iter().map(|r| f(r)[side]).collect()
+        };
+        let speed_limits = |r: &tilt_qp::Rotor| [r.omega_min, r.omega_max];
+        let tilt_limits = |r: &tilt_qp::Rotor| [-r.tilt_max, r.tilt_max];
+        let mut draws: Vec<[f64; 2]> = (0..n).map(|_| [rng.unit(), rng.unit()]).collect();
+        let mut previous = fast
+            .allocate(&vehicle.wrench(&inside(&vehicle, &draws)))
+            .unwrap();
+        for k in 0..rows {
+            for d in draws.iter_mut() {
+                for v in d.iter_mut() {
+                    *v = (*v + 0.3 * (rng.unit() - 0.5)).clamp(0.0, 1.0);
+                }
+            }
+            let u = vehicle.wrench(&inside(&vehicle, &draws));
+            let step = |x: &[f64], r: f64, f: fn(&tilt_qp::Rotor) -> [f64; 2]| {
+                multirotor_alloc::rate_bounds(x, &vec![r; n], dt, &limits(f, 0), &limits(f, 1))
+                    .unwrap()
+            };
+            let (speed, tilt) = (
+                step(&previous.omega, rate, speed_limits),
+                step(&previous.tilt, tilt_rate, tilt_limits),
+            );
+            let (s, t) = (speed.as_bounds(), tilt.as_bounds());
+            let bounds: Vec<tilt_qp::RotorBounds> = (0..n)
+                .map(|i| tilt_qp::RotorBounds {
+                    speed: [s.lower[i], s.upper[i]],
+                    tilt: [t.lower[i], t.upper[i]],
+                })
+                .collect();
+            let a = fast.allocate_within(&u, Some(&bounds)).unwrap();
+            let b = reference.allocate_within(&u, Some(&bounds)).unwrap();
+            let what = format!("n = {n}, command {k}: {u:?}");
+            assert_eq!(a.status, b.status, "{what}");
+            let quadratic: f64 = a.thrust.as_flattened().iter().map(|x| x * x).sum();
+            let rel = relative(a.cost, b.cost, quadratic);
+            assert!(
+                a.cost <= b.cost || rel <= 1e-9,
+                "{what}: cost {} against Clarabel's {}",
+                a.cost,
+                b.cost
+            );
+            assert_eq!(a.violations, 0, "{what}");
+            saturated += usize::from(a.status == TiltStatus::Saturated);
+            previous = a;
+        }
+    }
+    // The limits acted on most commands.
+    assert!(saturated > rows, "{saturated} of {} saturated", 3 * rows);
 }
