@@ -23,8 +23,10 @@ use crate::vehicle::Rotor;
 const CONE_TOLERANCE: f64 = 1e-10;
 /// Tangents of the starting polytope per rotor, evenly spaced over `[−ε_max, ε_max]`.
 const START_TANGENTS: usize = 17;
-/// Re-solves per call before Clarabel takes over.
-const MAX_ROUNDS: u32 = 16;
+/// Re-solves per call before Clarabel takes over: the few commands near the edge of `C` whose
+/// rotors leave and rejoin their disks from round to round settle within it (16 left more
+/// of them to Clarabel and raised the control-loop stream's largest call).
+const MAX_ROUNDS: u32 = 24;
 /// Rows of one rotor's own cone set before its tangents: the wedge's two and the floor.
 const LINEAR_ROWS: usize = 3;
 
