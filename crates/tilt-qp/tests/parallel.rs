@@ -161,8 +161,10 @@ fn smoothing_keeps_rows_dependent() {
 #[test]
 fn failed_rows_match_fresh_single_calls() {
     let s = TiltSettings {
-        // At 6 Clarabel iterations some rows are solved, others stop at the limit.
+        // At 6 Clarabel iterations some rows are solved, others stop at the limit (Clarabel
+        // alone: the active set would solve them all).
         max_iter: 6,
+        active_set: false,
         ..settings(ThrustSet::Soc)
     };
     let fresh = || TiltRelaxed::new(paper(), s.clone()).unwrap();
