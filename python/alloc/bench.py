@@ -430,7 +430,8 @@ def control_stream(vehicle: alloc.TiltRotorVehicle, steps: int) -> np.ndarray:
 
 
 def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
-    """Per-call time on the control-loop stream: p50/p99/p99.9/max after warm-up."""
+    """Per-call time on the control-loop stream: p50/p99/p99.9/max after warm-up, without
+    per-call bounds and (a quarter of the stream) with rate-limited ones."""
     vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
     stream = list(control_stream(vehicle, steps))
     out = []
@@ -452,6 +453,19 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
         row = {"method": label, **_percentiles(t)}
         row["saturated_share"] = statuses.count("saturated") / len(statuses)
         out.append(row)
+    for label, make in (
+        ("alloc.TiltAllocator cone, rate-limited", lambda: alloc.TiltAllocator(vehicle)),
+        (
+            "alloc.TiltAllocator cone, rate-limited, Clarabel only",
+            lambda: alloc.TiltAllocator(vehicle, active_set=False),
+        ),
+        (
+            "alloc.TiltAllocator polytope (8), rate-limited",
+            lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=8),
+        ),
+    ):
+        t, share = _rate_limited(vehicle, make(), stream[: steps // 4])
+        out.append({"method": label, **_percentiles(t[warmup:]), "saturated_share": share})
     clarabel_cone = _clarabel_cone(vehicle)
     if clarabel_cone is not None:
         polytope = _polytope_peers(vehicle, 8)[0][1]
@@ -462,6 +476,31 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
             t = _per_call(f, stream[: steps // 4], 1)[warmup:] / 1e3
             out.append({"method": label, **_percentiles(t)})
     return out
+
+
+def _rate_limited(
+    vehicle: alloc.TiltRotorVehicle, qp: Any, stream: list[Any], dt: float = 0.01
+) -> tuple[np.ndarray, float]:
+    """Per-call µs of `qp` on `stream` with each call's speeds and tilts bounded by rate
+    limits (2000 rad/s², 4 rad/s, over `dt`) from the previous result, as a loop with
+    actuator dynamics would: a new thrust set every call, and on this stream the limits
+    bind on nearly every call. Only `allocate` is timed."""
+    rotors = vehicle.rotors
+    w_lo, w_hi = [r.omega_min for r in rotors], [r.omega_max for r in rotors]
+    e_hi = [r.tilt_max for r in rotors]
+    e_lo = [-e for e in e_hi]
+    previous = qp.allocate(stream[0])
+    times, saturated = [], 0
+    for u in stream:
+        s_lo, s_hi = alloc.rate_bounds(previous.omega, 2000.0, dt, w_lo, w_hi)
+        t_lo, t_hi = alloc.rate_bounds(previous.tilt, 4.0, dt, e_lo, e_hi)
+        t = time.perf_counter_ns()
+        previous = qp.allocate(
+            u, speed_lower=s_lo, speed_upper=s_hi, tilt_lower=t_lo, tilt_upper=t_hi
+        )
+        times.append(time.perf_counter_ns() - t)
+        saturated += previous.status == "saturated"
+    return np.array(times, dtype=float) / 1e3, saturated / len(stream)
 
 
 def _clarabel_cone(vehicle: alloc.TiltRotorVehicle) -> Callable[[Any], Any] | None:
