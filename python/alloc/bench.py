@@ -436,7 +436,7 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
     stream = list(control_stream(vehicle, steps))
     out = []
     for label, make in (
-        ("alloc.TiltAllocator cone (cuts)", lambda: alloc.TiltAllocator(vehicle)),
+        ("alloc.TiltAllocator cone (tangents)", lambda: alloc.TiltAllocator(vehicle)),
         (
             "alloc.TiltAllocator cone, Clarabel only",
             lambda: alloc.TiltAllocator(vehicle, active_set=False),
@@ -529,7 +529,7 @@ def _clarabel_cone(vehicle: alloc.TiltRotorVehicle) -> Callable[[Any], Any] | No
 
 
 def tilt_cone_program(samples: int = 1000) -> list[dict[str, Any]]:
-    """The cone's program path (`shortcut=False`): tangent cuts on the active set against
+    """The cone's program path (`shortcut=False`): moving tangents on the active set against
     Clarabel alone (`active_set=False`) and Clarabel-Python's one solve of Problem 2, for
     producible wrenches and for the same ×3 (mostly beyond reach)."""
     vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
@@ -539,10 +539,10 @@ def tilt_cone_program(samples: int = 1000) -> list[dict[str, Any]]:
     clarabel_cone = _clarabel_cone(vehicle)
     if clarabel_cone is not None:
         rows.append(("Clarabel-Python, cone program (baseline)", clarabel_cone))
-    cuts = alloc.TiltAllocator(vehicle, shortcut=False)
+    tangents = alloc.TiltAllocator(vehicle, shortcut=False)
     alone = alloc.TiltAllocator(vehicle, shortcut=False, active_set=False)
     rows += [
-        ("alloc.TiltAllocator cone, shortcut off (cuts)", cuts.allocate),
+        ("alloc.TiltAllocator cone, shortcut off (tangents)", tangents.allocate),
         ("alloc.TiltAllocator cone, shortcut off, Clarabel only", alone.allocate),
     ]
     out = []
@@ -830,7 +830,7 @@ def run(out: str, quick: bool = False) -> dict[str, Any]:
     )
     print("vectoring rotors, polytope program against DAQP, OSQP, Clarabel-Python …")
     results["tilt_program_peers"] = tilt_program_peers(samples=50 if quick else 1000)
-    print("vectoring rotors, cone program: cuts against Clarabel …")
+    print("vectoring rotors, cone program: tangents against Clarabel …")
     results["tilt_cone_program"] = tilt_cone_program(samples=50 if quick else 1000)
     print("vectoring rotors, control-loop stream …")
     results["tilt_stream"] = tilt_stream(steps=2000 if quick else 20_000)
