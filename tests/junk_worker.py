@@ -603,6 +603,7 @@ TILT_METHODS = {
     "TiltAllocator(smoothing=1.0, shortcut=False)": lambda v: alloc.TiltAllocator(
         v, smoothing=1.0, shortcut=False
     ),
+    "TiltAllocator(active_set=False)": lambda v: alloc.TiltAllocator(v, active_set=False),
     "TiltRelaxed": lambda v: alloc.TiltRelaxed(v),
     "TiltPseudoInverse": lambda v: alloc.TiltPseudoInverse(v),
 }
@@ -1429,6 +1430,7 @@ SETTING_VALUES = {
     "time_limit": st.one_of(st.just(None), st.floats(1e-4, 1.0), param_values),
     "shortcut": st.one_of(st.booleans(), st.sampled_from((0, 1, 2, None, "no", np.bool_(False)))),
     "refinement": st.one_of(st.booleans(), st.sampled_from((0, 1, None, "yes", [], 1.0))),
+    "active_set": st.one_of(st.booleans(), st.sampled_from((0, 1, None, "yes", [], 1.0))),
 }
 thrust_set_values = st.one_of(
     st.just(OMIT),

@@ -54,7 +54,7 @@ pub(crate) enum ActiveSetStatus {
 const SINGULAR: f64 = 1e-9;
 /// Entries of `r = G⁻¹ A_W H⁻¹ a_j` below `DEPENDENT · |r|∞` count as zero.
 const DEPENDENT: f64 = 1e-9;
-/// Dependent additions of the same row, with no other one between, that count as a cycle.
+/// Consecutive dependent additions of the same row beyond which a solve counts as cycling.
 const CYCLE: u32 = 3;
 /// Feasibility tolerance, relative to the largest thrust (rows have unit normals).
 const FEASIBILITY: f64 = 1e-11;
@@ -456,7 +456,7 @@ impl ActiveSet {
     fn iterate(&mut self) -> (ActiveSetStatus, u32) {
         let me = self.me;
         let mut iterations = 0;
-        // Dependent additions of one row in a row of them: on a degenerate vertex (three
+        // Consecutive dependent additions of the same row: on a degenerate vertex (three
         // rows of one rotor through nearly one point) the swaps cycle without progress.
         let mut repeats = (usize::MAX, 0u32);
         loop {

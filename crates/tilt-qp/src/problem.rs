@@ -115,9 +115,9 @@ impl Conic {
     }
 }
 
-/// The active-set solver for a program, on the polytope or, for the cone, by its moving tangents
-/// (`None` when switched off or when `H` cannot be inverted: then Clarabel alone), with
-/// `H⁻¹` from `hessian`.
+/// The active-set solver for a program, on the polytope or, for the cone, by its moving
+/// tangents (`None` when switched off or when `H` cannot be inverted: then Clarabel alone),
+/// with `H⁻¹` from `hessian`.
 fn active_set_for(
     vehicle: &TiltRotorVehicle,
     settings: &TiltSettings,
