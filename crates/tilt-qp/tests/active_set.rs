@@ -1,44 +1,13 @@
 //! The dual active-set path for polytope sets against Clarabel on the same programs.
 
+mod common;
+
+use common::{assert_reproduces, inside, relative, Draws};
 use tilt_qp::{ThrustSet, TiltAllocate, TiltAllocator, TiltRotorVehicle, TiltSettings, TiltStatus};
 
 /// Commands compared in all (spread over the vehicles and sets below); 600 in debug builds,
 /// where Clarabel at a tight tolerance is ten times slower.
 const COMMANDS: usize = if cfg!(debug_assertions) { 600 } else { 10_000 };
-
-/// xorshift64*: reproducible draws without a dependency.
-struct Draws(u64);
-
-impl Draws {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A thrust vector inside every rotor's polytope with `facets` chords, from draws in [0, 1].
-fn inside(vehicle: &TiltRotorVehicle, draws: &[[f64; 2]], facets: usize) -> Vec<f64> {
-    vehicle
-        .rotors()
-        .iter()
-        .zip(draws)
-        .flat_map(|(r, &[a, b])| {
-            let tilt = (2.0 * a - 1.0) * r.tilt_max;
-            let f_lo = r.thrust_min() / tilt.cos();
-            let f_hi = r.thrust_max() * (r.tilt_max / facets as f64).cos();
-            let f = f_lo + b * (f_hi - f_lo).max(0.0);
-            [-f * tilt.sin(), f * tilt.cos()]
-        })
-        .collect()
-}
-
-/// `|a − b|` relative to `scale`, the magnitude of the terms the costs sum (with smoothing
-/// Problem 2's cost `xᵀ D x − 2λ x_prevᵀ x` nearly cancels, so `|cost|` alone is no scale).
-fn relative(a: f64, b: f64, scale: f64) -> f64 {
-    (a - b).abs() / a.abs().max(b.abs()).max(scale).max(f64::MIN_POSITIVE)
-}
 
 /// A random walk of thrusts inside `C` (so a smooth stream, as in a control loop); every
 /// third command is scaled up by 1.2–3 so that most of those saturate. Both paths must
@@ -85,7 +54,7 @@ fn active_set_matches_clarabel_on_polytope_programs() {
                     *v = (*v + 0.08 * (rng.unit() - 0.5)).clamp(0.0, 1.0);
                 }
             }
-            let mut u = vehicle.wrench(&inside(&vehicle, &draws, facets));
+            let mut u = vehicle.wrench(&inside(&vehicle, &draws, |e| (e / facets as f64).cos()));
             let producible = k % 3 != 0;
             if !producible {
                 let gain = 1.2 + 1.8 * rng.unit();
@@ -112,17 +81,7 @@ fn active_set_matches_clarabel_on_polytope_programs() {
                 assert_eq!(a.status, TiltStatus::Solved, "{what}");
             }
             match a.status {
-                TiltStatus::Solved => {
-                    let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-                    assert!(
-                        a.achieved
-                            .iter()
-                            .zip(&u)
-                            .all(|(p, q)| (p - q).abs() <= 1e-7 * scale),
-                        "{what}: produced {:?}",
-                        a.achieved
-                    );
-                }
+                TiltStatus::Solved => assert_reproduces(&a, &u, &what),
                 TiltStatus::Saturated => saturated += 1,
                 other => panic!("{what}: {other:?}"),
             }

@@ -1,6 +1,9 @@
 //! The cone's programs (Problem 2 and the fallback) by moving tangents on the active-set
 //! solver against Clarabel on the same programs.
 
+mod common;
+
+use common::{assert_reproduces, inside, relative, Draws};
 use tilt_qp::{
     TiltAllocate, TiltAllocation, TiltAllocator, TiltRotorVehicle, TiltSettings, TiltStatus,
 };
@@ -8,39 +11,6 @@ use tilt_qp::{
 /// Commands compared in all (spread over the vehicles below); 200 in debug builds, where
 /// Clarabel at a tight tolerance is ten times slower.
 const COMMANDS: usize = if cfg!(debug_assertions) { 200 } else { 10_000 };
-
-/// xorshift64*: reproducible draws without a dependency.
-struct Draws(u64);
-
-impl Draws {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A thrust vector inside every rotor's cone set, from draws in [0, 1].
-fn inside(vehicle: &TiltRotorVehicle, draws: &[[f64; 2]]) -> Vec<f64> {
-    vehicle
-        .rotors()
-        .iter()
-        .zip(draws)
-        .flat_map(|(r, &[a, b])| {
-            let tilt = (2.0 * a - 1.0) * r.tilt_max;
-            let f_lo = r.thrust_min() / tilt.cos();
-            let f = f_lo + b * (r.thrust_max() - f_lo).max(0.0);
-            [-f * tilt.sin(), f * tilt.cos()]
-        })
-        .collect()
-}
-
-/// `|a − b|` relative to `scale`, the magnitude of the terms the costs sum (with smoothing
-/// Problem 2's cost `xᵀ D x − 2λ x_prevᵀ x` nearly cancels, so `|cost|` alone is no scale).
-fn relative(a: f64, b: f64, scale: f64) -> f64 {
-    (a - b).abs() / a.abs().max(b.abs()).max(scale).max(f64::MIN_POSITIVE)
-}
 
 /// A random walk of thrusts inside `C` (so a smooth stream, as in a control loop); every
 /// third command is scaled up by 1.2–3 so that most of those saturate. Both paths must
@@ -82,7 +52,7 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
                     *v = (*v + 0.08 * (rng.unit() - 0.5)).clamp(0.0, 1.0);
                 }
             }
-            let mut u = vehicle.wrench(&inside(&vehicle, &draws));
+            let mut u = vehicle.wrench(&inside(&vehicle, &draws, |_| 1.0));
             let producible = k % 3 != 0;
             if !producible {
                 let gain = 1.2 + 1.8 * rng.unit();
@@ -120,17 +90,7 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
                 assert_eq!(a.status, TiltStatus::Solved, "{what}");
             }
             match a.status {
-                TiltStatus::Solved => {
-                    let scale = u.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-                    assert!(
-                        a.achieved
-                            .iter()
-                            .zip(&u)
-                            .all(|(p, q)| (p - q).abs() <= 1e-7 * scale),
-                        "{what}: produced {:?}",
-                        a.achieved
-                    );
-                }
+                TiltStatus::Solved => assert_reproduces(&a, &u, &what),
                 TiltStatus::Saturated => saturated += 1,
                 other => panic!("{what}: {other:?}"),
             }
@@ -183,7 +143,7 @@ fn cone_cuts_match_clarabel_on_rate_limited_streams() {
         let tilt_limits = |r: &tilt_qp::Rotor| [-r.tilt_max, r.tilt_max];
         let mut draws: Vec<[f64; 2]> = (0..n).map(|_| [rng.unit(), rng.unit()]).collect();
         let mut previous = fast
-            .allocate(&vehicle.wrench(&inside(&vehicle, &draws)))
+            .allocate(&vehicle.wrench(&inside(&vehicle, &draws, |_| 1.0)))
             .unwrap();
         for k in 0..rows {
             for d in draws.iter_mut() {
@@ -191,7 +151,7 @@ fn cone_cuts_match_clarabel_on_rate_limited_streams() {
                     *v = (*v + 0.3 * (rng.unit() - 0.5)).clamp(0.0, 1.0);
                 }
             }
-            let u = vehicle.wrench(&inside(&vehicle, &draws));
+            let u = vehicle.wrench(&inside(&vehicle, &draws, |_| 1.0));
             let step = |x: &[f64], r: f64, f: fn(&tilt_qp::Rotor) -> [f64; 2]| {
                 multirotor_alloc::rate_bounds(x, &vec![r; n], dt, &limits(f, 0), &limits(f, 1))
                     .unwrap()
