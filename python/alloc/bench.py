@@ -434,8 +434,7 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
     per-call bounds and (a quarter of the stream) with rate-limited ones."""
     vehicle = alloc.TiltRotorVehicle.nery_bezerra_santos()
     stream = list(control_stream(vehicle, steps))
-    out = []
-    for label, make in (
+    makers: tuple[tuple[str, Callable[[], Any]], ...] = (
         ("alloc.TiltAllocator cone (tangents)", lambda: alloc.TiltAllocator(vehicle)),
         (
             "alloc.TiltAllocator cone, Clarabel only",
@@ -445,7 +444,9 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
             "alloc.TiltAllocator polytope (8)",
             lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=8),
         ),
-    ):
+    )
+    out = []
+    for label, make in makers:
         qp = make()
         statuses = [qp.allocate(u).status for u in stream[:2000]]
         qp = make()
@@ -453,19 +454,10 @@ def tilt_stream(steps: int = 20_000, warmup: int = 200) -> list[dict[str, Any]]:
         row = {"method": label, **_percentiles(t)}
         row["saturated_share"] = statuses.count("saturated") / len(statuses)
         out.append(row)
-    for label, make in (
-        ("alloc.TiltAllocator cone, rate-limited", lambda: alloc.TiltAllocator(vehicle)),
-        (
-            "alloc.TiltAllocator cone, rate-limited, Clarabel only",
-            lambda: alloc.TiltAllocator(vehicle, active_set=False),
-        ),
-        (
-            "alloc.TiltAllocator polytope (8), rate-limited",
-            lambda: alloc.TiltAllocator(vehicle, thrust_set="polytope", facets=8),
-        ),
-    ):
+    for label, make in makers:
         t, share = _rate_limited(vehicle, make(), stream[: steps // 4])
-        out.append({"method": label, **_percentiles(t[warmup:]), "saturated_share": share})
+        rate_limited = {"method": f"{label}, rate-limited", **_percentiles(t[warmup:])}
+        out.append({**rate_limited, "saturated_share": share})
     clarabel_cone = _clarabel_cone(vehicle)
     if clarabel_cone is not None:
         polytope = _polytope_peers(vehicle, 8)[0][1]

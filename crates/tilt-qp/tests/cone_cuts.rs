@@ -12,6 +12,21 @@ use tilt_qp::{
 /// Clarabel at a tight tolerance is ten times slower.
 const COMMANDS: usize = if cfg!(debug_assertions) { 200 } else { 10_000 };
 
+/// `settings` on the active set (the tangents) and on Clarabel alone.
+fn with_and_without_active_set(
+    vehicle: &TiltRotorVehicle,
+    settings: TiltSettings,
+) -> (TiltAllocator, TiltAllocator) {
+    let alone = TiltSettings {
+        active_set: false,
+        ..settings.clone()
+    };
+    (
+        TiltAllocator::new(vehicle.clone(), settings).unwrap(),
+        TiltAllocator::new(vehicle.clone(), alone).unwrap(),
+    )
+}
+
 /// A random walk of thrusts inside `C` (so a smooth stream, as in a control loop); every
 /// third command is scaled up by 1.2–3 so that most of those saturate. Both paths must
 /// agree on the status, the cut path's cost at the returned point must be Clarabel's or
@@ -36,15 +51,7 @@ fn cone_cuts_match_clarabel_on_cone_programs() {
             max_iter: 400,
             ..TiltSettings::default().with_smoothing(smoothing)
         };
-        let mut fast = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
-        let mut reference = TiltAllocator::new(
-            vehicle.clone(),
-            TiltSettings {
-                active_set: false,
-                ..settings
-            },
-        )
-        .unwrap();
+        let (mut fast, mut reference) = with_and_without_active_set(&vehicle, settings);
         let mut draws: Vec<[f64; 2]> = (0..n).map(|_| [rng.unit(), rng.unit()]).collect();
         for k in 0..per_config {
             for d in draws.iter_mut() {
@@ -127,15 +134,7 @@ fn cone_cuts_match_clarabel_on_rate_limited_streams() {
             max_iter: 400,
             ..TiltSettings::default()
         };
-        let mut fast = TiltAllocator::new(vehicle.clone(), settings.clone()).unwrap();
-        let mut reference = TiltAllocator::new(
-            vehicle.clone(),
-            TiltSettings {
-                active_set: false,
-                ..settings
-            },
-        )
-        .unwrap();
+        let (mut fast, mut reference) = with_and_without_active_set(&vehicle, settings);
         let limits = |f: fn(&tilt_qp::Rotor) -> [f64; 2], side: usize| -> Vec<f64> {
             vehicle.rotors().iter().map(|r| f(r)[side]).collect()
         };
